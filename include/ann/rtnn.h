@@ -119,6 +119,26 @@ struct NetState {
 void step(const CompiledNet& net, NetState& state, std::span<const double> input,
           std::span<double> output);
 
+// When an input reaches the neurons it feeds (docs/rtnn.md, section 2).
+//   Latched:   step() makes the input the input neurons' *new* state, like
+//              every other neuron's, so neurons fed by an input see it one
+//              timestep later (thesis 5.3.1: a 3-layer MLP needs three
+//              timesteps). RTNN::timestep() always works this way.
+//   Immediate: the input is written into the input neurons' *current* states
+//              before the update, so neurons fed by an input answer it in the
+//              same timestep (the order of the thesis's timestep() description,
+//              "sets the state of input neurons ... and calls updateState()",
+//              and how GNARL, EANT and NEAT feed a controller). One timestep
+//              fewer of delay on every path from an input.
+enum class InputTiming { Latched, Immediate };
+std::optional<InputTiming> parseInputTiming(std::string_view name);  // "latched" | "immediate"
+const char* toString(InputTiming timing);
+
+// step() with a chosen input timing; step(net, state, input, output) is
+// InputTiming::Latched. Immediate with an empty input is the same as Latched.
+void step(const CompiledNet& net, NetState& state, std::span<const double> input, std::span<double> output,
+          InputTiming timing);
+
 // The same step over K independent states of one network: input is K rows of
 // net.inputs values, output K rows of net.outputs values (row-major).
 void stepBatch(const CompiledNet& net, std::span<NetState> states, std::span<const double> input,

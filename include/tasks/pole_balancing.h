@@ -7,7 +7,9 @@
 //     neuron states are zero.
 //  2. Every 0.02 s the scaled observation is fed to the network, the network
 //     does netStepsPerAction RTNN timesteps (default ONE, thesis 5.3.1: a
-//     real-time network; a signal needs one timestep per layer), and its
+//     real-time network; a signal needs one timestep per layer) with
+//     TaskOptions::inputTiming (default Immediate: the first timestep already
+//     reads the observation, so a direct link answers it at once), and its
 //     output x outputScale, clamped to +-10 N, pushes the cart for two
 //     Runge-Kutta steps (cartpole.h).
 //  3. "steps" (thesis 6.1): fitness = actions after which the system is still

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "ann/rtnn.h"
 #include "tasks/task.h"
 
 namespace tasks {
@@ -30,6 +31,13 @@ struct TaskOptions {
   // 5.3.1: one timestep per control cycle; 2 lets direct input-to-output
   // links answer the current observation). docs/pole-balancing.md.
   int netStepsPerAction = 1;
+  // Pole tasks: when the observation reaches the neurons it feeds
+  // (ann::InputTiming). Immediate (default): a direct input-to-output link
+  // answers the current observation, a path through one hidden neuron the
+  // previous one - the reading of the thesis's timestep() under which its
+  // chapter 6 numbers are reached (docs/results/dpnv-difficulty.md, section 0).
+  // Latched: one more timestep on every path (a 3-layer MLP needs three).
+  ann::InputTiming inputTiming = ann::InputTiming::Immediate;
 
   // Throws annevo::UserError naming the first bad field.
   void validate() const;

@@ -44,6 +44,16 @@ std::optional<Activation> parseActivation(std::string_view name) {
   return std::nullopt;
 }
 
+std::optional<InputTiming> parseInputTiming(std::string_view name) {
+  if (name == "latched") return InputTiming::Latched;
+  if (name == "immediate") return InputTiming::Immediate;
+  return std::nullopt;
+}
+
+const char* toString(InputTiming timing) {
+  return timing == InputTiming::Immediate ? "immediate" : "latched";
+}
+
 std::string_view toString(NeuronType t) {
   switch (t) {
     case NeuronType::Input: return "input";
@@ -483,6 +493,15 @@ ANN_STEP_SCALAR inline void stepKernel(const CompiledNet& net, NetState& state, 
 
 ANN_STEP_SCALAR void step(const CompiledNet& net, NetState& state, std::span<const double> input,
                           std::span<double> output) {
+  stepKernel(net, state, input, output);
+}
+
+ANN_STEP_SCALAR void step(const CompiledNet& net, NetState& state, std::span<const double> input,
+                          std::span<double> output, InputTiming timing) {
+  // Immediate: the inputs become the current states first, so this update
+  // already reads them. A size mismatch is left to the kernel's check.
+  if (timing == InputTiming::Immediate && input.size() == net.inputs && state.current.size() >= net.inputs)
+    for (std::size_t i = 0; i < net.inputs; ++i) state.current[i] = input[i];
   stepKernel(net, state, input, output);
 }
 

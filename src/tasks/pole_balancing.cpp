@@ -60,7 +60,8 @@ constexpr std::size_t inputCount() {
 // (bench/bench_polecart.cpp).
 template <int Poles, bool Velocities>
 std::uint64_t runLoop(const ann::CompiledNet& model, ann::NetState& state, CartPoleState s,
-                      std::uint64_t maxSteps, double outputScale, int netSteps, std::span<double> jiggles) {
+                      std::uint64_t maxSteps, double outputScale, int netSteps, ann::InputTiming timing,
+                      std::span<double> jiggles) {
   constexpr std::size_t kIn = inputCount<Poles, Velocities>();
   std::array<double, kIn> in{};
   double out = 0.0;
@@ -69,7 +70,7 @@ std::uint64_t runLoop(const ann::CompiledNet& model, ann::NetState& state, CartP
   const std::uint64_t record = jiggles.size();
   for (std::uint64_t k = 0; k < maxSteps; ++k) {
     observe<Poles, Velocities>(s, in.data());
-    ann::step(model, state, inSpan, outSpan);
+    ann::step(model, state, inSpan, outSpan, timing);
     for (int t = 1; t < netSteps; ++t) ann::step(model, state, inSpan, outSpan);
     cartPoleAct<Poles>(s, cartPoleForce(out, outputScale));
     if (!cartPoleWithinBounds<Poles>(s)) return k;
@@ -159,11 +160,12 @@ std::uint64_t PoleBalancingTask::episode(const ann::CompiledNet& model, ann::Net
   state.reset(model);
   const double scale = options_.outputScale;
   const int n = options_.netStepsPerAction;
+  const ann::InputTiming t = options_.inputTiming;
   if (poles_ == 1)
-    return velocities_ ? runLoop<1, true>(model, state, start, maxSteps, scale, n, jiggles)
-                       : runLoop<1, false>(model, state, start, maxSteps, scale, n, jiggles);
-  return velocities_ ? runLoop<2, true>(model, state, start, maxSteps, scale, n, jiggles)
-                     : runLoop<2, false>(model, state, start, maxSteps, scale, n, jiggles);
+    return velocities_ ? runLoop<1, true>(model, state, start, maxSteps, scale, n, t, jiggles)
+                       : runLoop<1, false>(model, state, start, maxSteps, scale, n, t, jiggles);
+  return velocities_ ? runLoop<2, true>(model, state, start, maxSteps, scale, n, t, jiggles)
+                     : runLoop<2, false>(model, state, start, maxSteps, scale, n, t, jiggles);
 }
 
 std::uint64_t PoleBalancingTask::runEpisode(const ann::RTNN& net, const CartPoleState& start,

@@ -45,6 +45,36 @@ TEST(RtnnBasics, ThreeLayerChainNeedsThreeTimesteps) {
   EXPECT_EQ(out[0], 5.0);  // and now the output
 }
 
+// InputTiming::Immediate writes the input into the current states first, so
+// the same chain answers one timestep sooner (and a direct link at once);
+// an empty input keeps the states as with Latched.
+TEST(RtnnBasics, ImmediateInputTimingSavesOneTimestep) {
+  RTNN net(1, 1, Activation::Linear);
+  const int h = net.addHiddenNeuron(Activation::Linear);
+  net.addLink(0, h, 1.0);
+  net.addLink(h, 1, 2.0);
+  const ann::CompiledNet& model = net.compiled();
+  ann::NetState state(model);
+  std::vector<double> out(1);
+  const std::vector<double> in{5.0};
+  ann::step(model, state, in, out, ann::InputTiming::Immediate);
+  EXPECT_EQ(out[0], 0.0);  // hidden neuron took the value
+  ann::step(model, state, in, out, ann::InputTiming::Immediate);
+  EXPECT_EQ(out[0], 10.0);  // and now the output: two timesteps, not three
+  ann::step(model, state, {}, out, ann::InputTiming::Immediate);
+  EXPECT_EQ(out[0], 10.0);  // no input: the input state is kept
+
+  RTNN direct(1, 1, Activation::Linear);
+  direct.addLink(0, 1, -3.0);
+  ann::NetState s2(direct.compiled());
+  ann::step(direct.compiled(), s2, in, out, ann::InputTiming::Immediate);
+  EXPECT_EQ(out[0], -15.0);
+  EXPECT_EQ(ann::parseInputTiming("immediate"), ann::InputTiming::Immediate);
+  EXPECT_EQ(ann::parseInputTiming("latched"), ann::InputTiming::Latched);
+  EXPECT_FALSE(ann::parseInputTiming("soon"));
+  EXPECT_STREQ(ann::toString(ann::InputTiming::Immediate), "immediate");
+}
+
 // A 2-3-2 MLP (fully connected between layers): the output answers the input
 // of two steps earlier and never sooner.
 TEST(RtnnBasics, MlpOutputLagsItsInputByTwoSteps) {

@@ -35,6 +35,10 @@ TaskOptions options(const std::string& fitness, double outputScale, std::uint64_
   o.outputScale = outputScale;
   o.successSteps = successSteps;
   o.gruauMinGeneralization = minGeneralization;
+  // The hand-built controllers below are written for the latched timing (the
+  // output answers the previous observation); the Immediate default is
+  // tested on its own (ADirectLinkAnswers...).
+  o.inputTiming = ann::InputTiming::Latched;
   return o;
 }
 
@@ -275,17 +279,19 @@ TEST(PoleBalancing, EvaluateLeavesTheNetAloneAndGivesTheSameResultOnManyThreads)
   EXPECT_TRUE(net.sameNetwork(before));
 }
 
-// Timing (thesis 5.3.1): one RTNN timestep per action, so a direct link
-// answers the previous observation and the first action pushes with 0 N; with
-// netStepsPerAction = 2 it answers the current one. Read off the first
+// Timing (thesis 5.3.1): one RTNN timestep per action. With the latched
+// input timing a direct link answers the previous observation and the first
+// action pushes with 0 N; with netStepsPerAction = 2, or with the immediate
+// timing (the default), it answers the current one. Read off the first
 // action's Gruau term, |x| + |xDot| + |theta1| + |theta1Dot| after it.
-TEST(PoleBalancing, ADirectLinkAnswersThePreviousObservationUnlessStepsPerActionIsTwo) {
+TEST(PoleBalancing, ADirectLinkAnswersThePreviousObservationOnlyWhenLatched) {
   RTNN net(2, 1, Activation::Linear);  // spnv: x/2.4, theta1/12deg
   net.addLink(1, 2, 0.5);
   const double theta0 = 0.07;
-  auto firstJiggle = [&](int netSteps) {
+  auto firstJiggle = [&](int netSteps, ann::InputTiming timing = ann::InputTiming::Latched) {
     TaskOptions o = options("steps", 4.0, 100000);
     o.netStepsPerAction = netSteps;
+    o.inputTiming = timing;
     const PoleBalancingTask task(1, false, o);
     std::array<double, 1> jiggle{};
     EXPECT_EQ(task.runEpisode(net, task.startState(), 1, jiggle), 1u);
@@ -297,9 +303,36 @@ TEST(PoleBalancing, ADirectLinkAnswersThePreviousObservationUnlessStepsPerAction
     tasks::cartPoleAct(s, force, 1);
     return std::fabs(s.x) + std::fabs(s.xDot) + std::fabs(s.theta1) + std::fabs(s.theta1Dot);
   };
+  const double answered = expectedAfterOneAction(4.0 * 0.5 * theta0 / (12 * kDeg));
   EXPECT_DOUBLE_EQ(firstJiggle(1), expectedAfterOneAction(0.0));
-  EXPECT_DOUBLE_EQ(firstJiggle(2), expectedAfterOneAction(4.0 * 0.5 * theta0 / (12 * kDeg)));
+  EXPECT_DOUBLE_EQ(firstJiggle(2), answered);
   EXPECT_NE(firstJiggle(1), firstJiggle(2));
+  EXPECT_DOUBLE_EQ(firstJiggle(1, ann::InputTiming::Immediate), answered);
+  EXPECT_EQ(TaskOptions{}.inputTiming, ann::InputTiming::Immediate);
+}
+
+// With the immediate timing a path through one hidden neuron answers the
+// previous observation: input -> hidden -> output pushes 0 N on the first
+// action and answers the start state on the second.
+TEST(PoleBalancing, ImmediateTimingDelaysAHiddenPathByOneAction) {
+  RTNN net(2, 1, Activation::Linear);
+  const int h = net.addHiddenNeuron(Activation::Linear);
+  net.addLink(1, h, 1.0);
+  net.addLink(h, 2, 0.5);
+  TaskOptions o = options("steps", 4.0, 100000);
+  o.inputTiming = ann::InputTiming::Immediate;
+  const PoleBalancingTask task(1, false, o);
+  std::array<double, 2> jiggle{};
+  ASSERT_EQ(task.runEpisode(net, task.startState(), 2, jiggle), 2u);
+  CartPoleState s;
+  s.theta1 = 0.07;
+  tasks::cartPoleAct(s, 0.0, 1);
+  const auto jiggleOf = [](const CartPoleState& c) {
+    return std::fabs(c.x) + std::fabs(c.xDot) + std::fabs(c.theta1) + std::fabs(c.theta1Dot);
+  };
+  EXPECT_DOUBLE_EQ(jiggle[0], jiggleOf(s));
+  tasks::cartPoleAct(s, 4.0 * 0.5 * 0.07 / (12 * kDeg), 1);
+  EXPECT_DOUBLE_EQ(jiggle[1], jiggleOf(s));
 }
 
 // Every input of every pole task carries the documented variable and scale

@@ -114,7 +114,7 @@ TEST(EvoCli, NetStepsReachTheTaskAndAreChecked) {
   const fs::path dir = scratch("netsteps");
   for (const char* n : {"1", "3"}) {
     const Result r = annevo(std::string("benchmark --task dpv --algorithm random-search --runs 2 --seed 2 "
-                                        "--max-evaluations 300 --net-steps ") +
+                                        "--max-evaluations 300 --input-timing latched --net-steps ") +
                             n + " --json " + (dir / (std::string(n) + ".json")).string());
     ASSERT_EQ(r.exitCode, 0) << r.output;
   }
@@ -125,6 +125,27 @@ TEST(EvoCli, NetStepsReachTheTaskAndAreChecked) {
   const Result bad = annevo("benchmark --task dpnv --algorithm random-search --runs 1 --net-steps 0");
   EXPECT_NE(bad.exitCode, 0);
   EXPECT_NE(bad.output.find("netStepsPerAction"), std::string::npos) << bad.output;
+}
+
+// --input-timing reaches the task (the same random nets hold the double pole
+// differently), is recorded (immediate by default), and a bad value is refused.
+TEST(EvoCli, InputTimingReachesTheTaskAndIsChecked) {
+  const fs::path dir = scratch("inputtiming");
+  for (const char* t : {"", "latched"}) {
+    const std::string name = *t ? t : "default";
+    const Result r = annevo(std::string("benchmark --task dpv --algorithm random-search --runs 2 --seed 2 "
+                                        "--max-evaluations 300 ") +
+                            (*t ? std::string("--input-timing ") + t + " " : std::string()) + "--json " +
+                            (dir / (name + ".json")).string());
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+  }
+  const json def = json::parse(readFile(dir / "default.json")), latched = json::parse(readFile(dir / "latched.json"));
+  EXPECT_EQ(def["input_timing"], "immediate");
+  EXPECT_EQ(latched["input_timing"], "latched");
+  EXPECT_NE(def["runs"], latched["runs"]);
+  const Result bad = annevo("benchmark --task dpnv --algorithm random-search --runs 1 --input-timing soon");
+  EXPECT_NE(bad.exitCode, 0);
+  EXPECT_NE(bad.output.find("input-timing"), std::string::npos) << bad.output;
 }
 
 TEST(EvoCli, GruauFitnessReportsGeneralization) {

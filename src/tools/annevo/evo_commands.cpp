@@ -157,6 +157,7 @@ struct Setting {
   double outputScale = 1.0;
   std::optional<double> initialAngle;     // radians; task default when absent
   std::optional<int> netSteps;            // RTNN timesteps per action; task default (1) when absent
+  std::optional<std::string> inputTiming; // "immediate" | "latched"; task default (immediate) when absent
   evo::ParamMap params;
   unsigned threads = 0;
 
@@ -166,6 +167,11 @@ struct Setting {
     o.outputScale = outputScale;
     if (initialAngle) o.initialAngleRad = *initialAngle;
     if (netSteps) o.netStepsPerAction = *netSteps;
+    if (inputTiming) {
+      const auto t = ann::parseInputTiming(*inputTiming);
+      if (!t) throw annevo::UserError("input timing '" + *inputTiming + "': expected 'immediate' or 'latched'");
+      o.inputTiming = *t;
+    }
     return o;
   }
 };
@@ -254,6 +260,7 @@ json settingJson(const Setting& s, const evo::ParamMap& allParams) {
             {"params", allParams}};
   if (s.initialAngle) j["initial_angle"] = *s.initialAngle;
   if (s.netSteps) j["net_steps"] = *s.netSteps;
+  j["input_timing"] = ann::toString(s.taskOptions().inputTiming);
   return j;
 }
 
@@ -392,7 +399,8 @@ int lineOf(const std::string& text, std::size_t byte) {
 
 // Keys a row may override (docs/experiments.md).
 const std::set<std::string> kOverridable = {"task",         "algorithm",     "runs",   "seed",   "max_evaluations",
-                                            "fitness",      "output_scale",  "initial_angle", "net_steps"};
+                                            "fitness",      "output_scale",  "initial_angle", "net_steps",
+                                            "input_timing"};
 
 class ExperimentReader {
  public:
@@ -421,7 +429,7 @@ class ExperimentReader {
     for (const auto& [key, value] : doc.items())
       if (!topKeys.count(key) && !kOverridable.count(key))
         fail("", "unknown key \"" + key + "\" (expected title, source, notes, task, algorithm, runs, seed, "
-                 "max_evaluations, fitness, output_scale, initial_angle, net_steps, params, columns, rows)");
+                 "max_evaluations, fitness, output_scale, initial_angle, net_steps, input_timing, params, columns, rows)");
     ex.title = stringOr(doc, "title", "", "");
     ex.source = stringOr(doc, "source", "", "");
     if (doc.contains("notes")) stringOr(doc, "notes", "", "");
@@ -445,7 +453,7 @@ class ExperimentReader {
       for (const auto& [key, value] : jr.items())
         if (key != "params" && key != "reference" && !kOverridable.count(key))
           fail(where, "unknown key \"" + key + "\" (expected params, reference or a top-level setting: task, "
-                      "algorithm, runs, seed, max_evaluations, fitness, output_scale, initial_angle, net_steps)");
+                      "algorithm, runs, seed, max_evaluations, fitness, output_scale, initial_angle, net_steps, input_timing)");
       Row row;
       row.setting = top;
       applyOverrides(jr, where + ".", row.setting);
@@ -500,6 +508,11 @@ class ExperimentReader {
     if (j.contains("output_scale")) s.outputScale = real(j, "output_scale", where);
     if (j.contains("initial_angle")) s.initialAngle = real(j, "initial_angle", where);
     if (j.contains("net_steps")) s.netSteps = static_cast<int>(std::min<std::uint64_t>(count(j, "net_steps", where), 1000));
+    if (j.contains("input_timing")) {
+      s.inputTiming = stringOr(j, "input_timing", where, "");
+      if (!ann::parseInputTiming(*s.inputTiming))
+        fail(where + "input_timing", "'" + *s.inputTiming + "': expected \"immediate\" or \"latched\"");
+    }
   }
 
   // Parameter values are strings as in scenario files; numbers and booleans
@@ -531,6 +544,7 @@ std::string columnValue(const Row& row, const std::string& column, const evo::Pa
   if (column == "max_evaluations") return std::to_string(s.maxEvaluations);
   if (column == "initial_angle") return s.initialAngle ? number(*s.initialAngle) : "default";
   if (column == "net_steps") return s.netSteps ? std::to_string(*s.netSteps) : "default";
+  if (column == "input_timing") return s.inputTiming ? *s.inputTiming : "default";
   auto it = allParams.find(column);
   return it == allParams.end() ? "-" : it->second;
 }
@@ -567,7 +581,7 @@ void experiment(const ExperimentOptions& o) {
       if (!kOverridable.count(c) && !all.count(c))
         throw annevo::UserError("column \"" + c + "\" is neither a parameter of " + s.algorithm +
                                     " nor a setting (task, algorithm, runs, seed, max_evaluations, fitness, "
-                                    "output_scale, initial_angle, net_steps)",
+                                    "output_scale, initial_angle, net_steps, input_timing)",
                                 o.file);
     paramsOf.push_back(std::move(all));
   }
@@ -694,6 +708,10 @@ void registerEvoCommands(CLI::App& app) {
     sub->add_option("--net-steps", o->setting.netSteps,
                     "Pole tasks: RTNN timesteps per action (default 1, the thesis's timing; "
                     "docs/results/dpnv-difficulty.md)");
+    sub->add_option("--input-timing", o->setting.inputTiming,
+                    "Pole tasks: immediate (default; a direct link answers the current observation) or latched "
+                    "(one timestep later; docs/rtnn.md)")
+        ->check(CLI::IsMember({"immediate", "latched"}));
     sub->add_option("--max-evaluations", o->setting.maxEvaluations, "Evaluations per run before giving up")
         ->capture_default_str()
         ->check(kAtLeastOne);
