@@ -12,9 +12,11 @@
        xvfb-run -a swarmsim scenarios/swarm_food_gathering.xml --screenshot swarm.png -->
 <Scenario>
   <World timeStep="0.01" duration="3600" seed="3"/>
-  <!-- No map bodies: the SDK does not tell a plugin where they are, so food
-       could land inside one (docs/plugin.md). -->
-  <Map width="1.2" length="1.2" floorColor="0.85 0.85 0.85" wallHeight="0.08" wallColor="brown"/>
+  <!-- A pillar in the centre: food is never placed inside it
+       (GameManager::floorIsFree, docs/plugin.md). -->
+  <Map width="1.2" length="1.2" floorColor="0.85 0.85 0.85" wallHeight="0.08" wallColor="brown">
+    <Cylinder name="pillar" x="0" y="0" radius="0.08" height="0.08" color="red"/>
+  </Map>
   <Robot type="epuck" name="r0" x="-0.3" y="-0.3" yaw="45">
     <Sensor type="infrared" name="ir"/>
     <Sensor type="camera" name="camera" pixels="24" fov="60"/>

@@ -123,6 +123,11 @@ class GameManager {
   virtual Vec3 objectPosition(ObjectId id) const = 0;  // asserts hasObject(id)
   virtual std::vector<ObjectId> objects() const = 0;  // ids in creation order
   virtual Bounds arenaBounds() const = 0;
+  // True when the disc of radius `clearance` around (x, y) on the floor meets
+  // the footprint of no wall and no map body (the scenario's boxes, cylinders
+  // and spheres, where they are now). Robots and plugin objects are not
+  // checked: use robots() and objects() (e.g. GlobalFoodController).
+  virtual bool floorIsFree(double x, double y, double clearance) const = 0;
 
   // The run: its output folder (--output) and seed. componentRng(name) is a
   // generator for a component, derived from the run seed and the name, so a

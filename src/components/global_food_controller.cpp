@@ -47,12 +47,13 @@ bool GlobalFoodController::isFree(double x, double y) const {
     const sim::Pose p = r->pose();
     if ((p.x - x) * (p.x - x) + (p.y - y) * (p.y - y) < m2) return false;
   }
-  // Other food and plugin bodies (GameManager::objects(); map bodies are not listed).
+  // Other food and plugin bodies (GameManager::objects()).
   for (sim::ObjectId id : gm_.objects()) {
     const sim::Vec3 p = gm_.objectPosition(id);
     if ((p.x - x) * (p.x - x) + (p.y - y) * (p.y - y) < m2) return false;
   }
-  return true;
+  // Walls and the map's boxes and cylinders: the ball must fit beside them.
+  return gm_.floorIsFree(x, y, config_.radius);
 }
 
 sim::ObjectId GlobalFoodController::placeOne() {

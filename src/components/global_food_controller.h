@@ -45,6 +45,8 @@ class GlobalFoodController : public sim::GMComponent {
   const FoodConfig& config() const { return config_; }
   const std::vector<sim::ObjectId>& food() const { return food_; }
   long long eaten() const { return eaten_; }
+  // Placements that found no free spot in 200 tries (the last try was used).
+  long long crowdedPlacements() const { return crowded_; }
   // Places the food now (done on the Start message otherwise).
   void placeAll();
 

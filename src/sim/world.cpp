@@ -175,6 +175,54 @@ std::vector<ObjectId> PhysicsWorld::objectIds() const {
   return ids;
 }
 
+namespace {
+
+// Distance from (px, py) to the rectangle [-hx, hx] x [-hy, hy] (0 inside).
+double distanceToRect(double px, double py, double hx, double hy) {
+  const double dx = std::max(std::fabs(px) - hx, 0.0), dy = std::max(std::fabs(py) - hy, 0.0);
+  return std::hypot(dx, dy);
+}
+
+// Distance on the floor plane from (x, y) to the footprint of geom g: boxes
+// as rotated rectangles, upright cylinders and spheres as discs, anything
+// else by its bounding box. Computed, not collided: ODE's box-cylinder test
+// misses a box lying wholly inside a cylinder.
+double footprintDistance(dGeomID g, double x, double y) {
+  const dReal* c = dGeomGetPosition(g);
+  const double px = x - c[0], py = y - c[1];
+  switch (dGeomGetClass(g)) {
+    case dBoxClass: {
+      dVector3 len;
+      dGeomBoxGetLengths(g, len);
+      const dReal* R = dGeomGetRotation(g);  // 3x4, row-major: local x axis = column 0
+      const double lx = R[0] * px + R[4] * py, ly = R[1] * px + R[5] * py;
+      return distanceToRect(lx, ly, len[0] / 2, len[1] / 2);
+    }
+    case dCylinderClass: {
+      dReal radius, length;
+      dGeomCylinderGetParams(g, &radius, &length);
+      return std::max(std::hypot(px, py) - radius, 0.0);
+    }
+    case dSphereClass: return std::max(std::hypot(px, py) - dGeomSphereGetRadius(g), 0.0);
+    default: {
+      dReal aabb[6];
+      dGeomGetAABB(g, aabb);
+      return distanceToRect(x - (aabb[0] + aabb[1]) / 2, y - (aabb[2] + aabb[3]) / 2, (aabb[1] - aabb[0]) / 2,
+                            (aabb[3] - aabb[2]) / 2);
+    }
+  }
+}
+
+}  // namespace
+
+bool PhysicsWorld::floorIsFree(double x, double y, double clearance) const {
+  for (dGeomID g : walls_)
+    if (footprintDistance(g, x, y) < clearance) return false;
+  for (const Body& b : mapBodies_)
+    if (footprintDistance(b.geom, x, y) < clearance) return false;
+  return true;
+}
+
 void PhysicsWorld::resetMapBodies() {
   for (auto& b : mapBodies_) {
     if (!b.body) continue;

@@ -80,6 +80,10 @@ class PhysicsWorld {
   Vec3 objectPosition(ObjectId id) const;
   std::vector<ObjectId> objectIds() const;
 
+  // GameManager::floorIsFree: the disc of radius c at (x, y) against the
+  // floor footprints of every wall and map body.
+  bool floorIsFree(double x, double y, double clearance) const;
+
   // The map's movable bodies back to their scenario poses.
   void resetMapBodies();
 

@@ -60,6 +60,45 @@ TEST(GlobalFoodController, PlacesFoodInsideTheBoundsAwayFromRobotsAndOtherFood) 
   }
 }
 
+// Map bodies (here a box covering a quarter of the arena, a pillar and a box
+// turned by 45 degrees) get no
+// food: GameManager::floorIsFree is consulted for every candidate spot.
+TEST(GlobalFoodController, PlacesNoFoodInsideMapBodies) {
+  auto s = ctest::simulate(
+      "<Scenario><World timeStep=\"0.01\"/><Map width=\"1.0\" length=\"1.0\">"
+      "<Box name=\"block\" x=\"0.25\" y=\"0.25\" sx=\"0.5\" sy=\"0.5\" sz=\"0.06\" yaw=\"0\"/>"
+      "<Cylinder name=\"pillar\" x=\"-0.25\" y=\"-0.25\" radius=\"0.1\" height=\"0.08\"/>"
+      "<Box name=\"diamond\" x=\"0.25\" y=\"-0.25\" sx=\"0.1\" sy=\"0.1\" sz=\"0.05\" yaw=\"45\"/></Map>"
+      "<Robot type=\"epuck\" name=\"r0\" x=\"-0.3\" y=\"0.3\" yaw=\"0\"/></Scenario>",
+      "");
+  sim::GameManager& gm = s->gameManager();
+  EXPECT_FALSE(gm.floorIsFree(0.25, 0.25, 0.01));   // inside the box
+  EXPECT_FALSE(gm.floorIsFree(-0.01, 0.25, 0.02));  // overlapping its west edge at x = 0
+  EXPECT_TRUE(gm.floorIsFree(-0.03, 0.25, 0.02));   // just beside it
+  EXPECT_FALSE(gm.floorIsFree(-0.25, -0.25, 0.01)); // inside the pillar
+  EXPECT_FALSE(gm.floorIsFree(0.49, 0.0, 0.02));    // into the east wall
+  EXPECT_TRUE(gm.floorIsFree(0.0, -0.25, 0.02));
+  EXPECT_FALSE(gm.floorIsFree(0.315, -0.25, 0.001));  // the diamond's corner reaches x = 0.321
+  EXPECT_TRUE(gm.floorIsFree(0.3, -0.2, 0.01));       // its side is 0.021 away (an unturned box's corner)
+  FoodConfig cfg;
+  cfg.count = 60;
+  cfg.margin = 0.03;
+  cfg.radius = 0.015;
+  auto& food = static_cast<GlobalFoodController&>(gm.addComponent(std::make_unique<GlobalFoodController>(gm, cfg)));
+  for (int round = 0; round < 5; ++round) {
+    food.placeAll();
+    ASSERT_EQ(food.food().size(), 60u);
+    EXPECT_EQ(food.crowdedPlacements(), 0);
+    for (sim::ObjectId id : food.food()) {
+      const sim::Vec3 p = gm.objectPosition(id);
+      const bool inBox = p.x > -cfg.radius && p.y > -cfg.radius;
+      const bool inPillar = std::hypot(p.x + 0.25, p.y + 0.25) < 0.1 + cfg.radius;
+      EXPECT_FALSE(inBox) << p.x << " " << p.y;
+      EXPECT_FALSE(inPillar) << p.x << " " << p.y << " d=" << std::hypot(p.x + 0.25, p.y + 0.25);
+    }
+  }
+}
+
 TEST(GlobalFoodController, TellsTheRobotThatFoundFoodAndRelocatesIt) {
   auto s = ctest::simulate(ctest::arena(0.4), "");
   auto& gm = s->gameManager();
