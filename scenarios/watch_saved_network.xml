@@ -26,6 +26,9 @@
     <Param name="evolve" value="false"/>
     <Param name="network" value="nets/wall_follower.dot"/>
     <Param name="inputs" value="ir,bias"/>
+    <!-- This net was evolved with the latched input timing (docs/plugin.md):
+         run it as it was evolved (0.25-0.26 with the immediate default). -->
+    <Param name="inputTiming" value="latched"/>
     <Param name="fitness" value="wall-following"/>
     <Param name="ticksPerDriver" value="2000"/>
     <Param name="resetBetweenEvaluations" value="true"/>

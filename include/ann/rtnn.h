@@ -210,6 +210,8 @@ class RTNN {
   // --- running ---------------------------------------------------------------
   // One timestep (thesis timestep()): empty input keeps the input states.
   void timestep(std::span<const double> input, std::span<double> output);
+  // The same with a chosen input timing (timestep(input, output) is Latched).
+  void timestep(std::span<const double> input, std::span<double> output, InputTiming timing);
   // Zeroes every neuron's state.
   void resetNeuronStates();
   // State of neuron `id` after the last flush (thesis Neuron::state).

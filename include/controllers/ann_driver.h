@@ -4,7 +4,8 @@
 //   1. read the robot's sensors named in the input map (and the virtual food
 //      sensor), each value x becoming x * scale + shift (a range [lo, hi] is
 //      the mapping onto [-1, 1]: scale = 2 / (hi - lo), shift = -1 - lo * scale);
-//   2. step the network netStepsPerTick times (thesis RTNN::timestep);
+//   2. step the network netStepsPerTick times (thesis RTNN::timestep) with the
+//      inputTiming of the pole tasks (default immediate, docs/rtnn.md);
 //   3. output k becomes wheel k's speed o * scale + shift, clamped to the
 //      robot's [-max, max] (thesis conclusion: outputs must be scaled into the
 //      actuators' ranges).
@@ -25,6 +26,7 @@
 //   output.scale (the robot's max wheel speed), output.shift (0), or
 //   output.range = "lo,hi" (network output lo -> -max, hi -> +max)
 //   netStepsPerTick   (1)
+//   inputTiming       immediate (a direct link answers this tick's sensors) | latched
 // Outputs: 2 — left wheel, right wheel.
 #pragma once
 
@@ -68,12 +70,13 @@ struct DriverConfig {
   double outputScale[2] = {1.0, 1.0};
   double outputShift[2] = {0.0, 0.0};
   int netStepsPerTick = 1;
+  ann::InputTiming inputTiming = ann::InputTiming::Immediate;
 
   std::size_t inputCount() const;
   static constexpr std::size_t kOutputs = 2;
 
   // Whether `key` is one of the driver's parameters (inputs, input.*, output.*,
-  // food.*, netStepsPerTick).
+  // food.*, netStepsPerTick, inputTiming).
   static bool isDriverParam(const std::string& key);
   // Reads the driver's parameters from `params` for `robot` (the defaults
   // depend on its sensors and maximum wheel speed). Unknown driver keys, bad

@@ -526,6 +526,12 @@ ANN_STEP_SCALAR void RTNN::timestep(std::span<const double> input, std::span<dou
   stepKernel(dirty_ ? compiled() : compiled_, state_, input, output);
 }
 
+void RTNN::timestep(std::span<const double> input, std::span<double> output, InputTiming timing) {
+  if (timing == InputTiming::Immediate && input.size() == incount_)
+    std::copy(input.begin(), input.end(), state_.current.begin());
+  timestep(input, output);
+}
+
 void RTNN::resetNeuronStates() {
   std::fill(state_.current.begin(), state_.current.end(), 0.0);
   std::fill(state_.next.begin(), state_.next.end(), 0.0);

@@ -53,7 +53,7 @@ std::size_t DriverConfig::inputCount() const {
 }
 
 bool DriverConfig::isDriverParam(const std::string& key) {
-  return key == "inputs" || key == "netStepsPerTick" || key.rfind("input.", 0) == 0 ||
+  return key == "inputs" || key == "netStepsPerTick" || key == "inputTiming" || key.rfind("input.", 0) == 0 ||
          key.rfind("output.", 0) == 0 || key.rfind("food.", 0) == 0;
 }
 
@@ -168,11 +168,16 @@ DriverConfig DriverConfig::fromParams(const sim::ParamMap& params, const sim::Ro
       throw error("netStepsPerTick", "an integer in 1..100", *get("netStepsPerTick"));
     c.netStepsPerTick = static_cast<int>(steps);
   }
+  if (const std::string* v = get("inputTiming")) {
+    const auto t = ann::parseInputTiming(*v);
+    if (!t) throw error("inputTiming", "immediate or latched", *v);
+    c.inputTiming = *t;
+  }
 
   // Every key under the driver's prefixes must be one of the above.
   for (const auto& [key, value] : params) {
     if (!isDriverParam(key)) continue;
-    bool known = key == "inputs" || key == "netStepsPerTick" || key == "output.scale" || key == "output.shift" ||
+    bool known = key == "inputs" || key == "netStepsPerTick" || key == "inputTiming" || key == "output.scale" || key == "output.shift" ||
                  key == "output.range" || key == "food.camera" || key == "food.color" || key == "food.tolerance" ||
                  key == "food.range" || key == "food.sectors";
     for (const std::string& name : names)
@@ -180,7 +185,7 @@ DriverConfig DriverConfig::fromParams(const sim::ParamMap& params, const sim::Ro
         if (key == "input." + name + "." + f) known = true;
     if (!known)
       throw error(key, "a driver parameter (inputs, input.GROUP.scale|shift|range, output.scale|shift|range, "
-                       "food.camera|color|tolerance|range|sectors, netStepsPerTick)",
+                       "food.camera|color|tolerance|range|sectors, netStepsPerTick, inputTiming)",
                   value);
   }
   return c;
@@ -234,7 +239,7 @@ std::pair<double, double> AnnDriver::mapOutputs(double out0, double out1, double
 
 std::pair<double, double> AnnDriver::tick(sim::Robot& robot) {
   readInputs(robot, in_);
-  for (int s = 0; s < config_.netStepsPerTick; ++s) net_.timestep(in_, out_);
+  for (int s = 0; s < config_.netStepsPerTick; ++s) net_.timestep(in_, out_, config_.inputTiming);
   const auto speeds = mapOutputs(out_[0], out_[1], robot.maxWheelSpeed());
   robot.setWheelSpeeds(speeds.first, speeds.second);
   return speeds;

@@ -86,10 +86,19 @@ TEST(AnnDriver, TickStepsTheNetworkAndSetsTheWheels) {
   net.addLink(0, 2, 1.0);
   net.addLink(1, 3, -2.0);
   d.setNetwork(net);
-  // Synchronous update (docs/rtnn.md): inputs take their values in the first
-  // timestep, the outputs see them in the second.
+  // Immediate input timing (the default, docs/rtnn.md): the direct links
+  // answer this tick's readings.
   d.tick(r);
-  d.tick(r);
+  EXPECT_DOUBLE_EQ(r.left, 6.0);
+  EXPECT_DOUBLE_EQ(r.right, -2.0 * 1000.0 / 4095.0 * 6.0);
+  // Latched: the inputs take their values in the first timestep, the outputs
+  // see them in the second.
+  AnnDriver latched(DriverConfig::fromParams({{"inputs", "ir:1,ir:2"}, {"inputTiming", "latched"}}, r, errors()));
+  latched.setNetwork(net);
+  latched.tick(r);
+  EXPECT_EQ(r.left, 0.0);
+  EXPECT_EQ(r.right, 0.0);
+  latched.tick(r);
   EXPECT_DOUBLE_EQ(r.left, 6.0);
   EXPECT_DOUBLE_EQ(r.right, -2.0 * 1000.0 / 4095.0 * 6.0);
 }
@@ -112,4 +121,5 @@ TEST(AnnDriver, BadMapsAreUserErrorsNamingTheParameter) {
   fails({{"output.range", "0,1"}, {"output.scale", "2"}}, "output.range");
   fails({{"food.color", "purple-ish"}}, "food.color");
   fails({{"inputs", "food"}, {"food.camera", "ir"}}, "camera");
+  fails({{"inputTiming", "later"}}, "inputTiming");
 }
