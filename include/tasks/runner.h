@@ -85,6 +85,22 @@ RunResult runOnce(const Task& task, const std::string& algorithm, const evo::Par
 // before starting (UserError).
 std::vector<RunResult> runBenchmark(const Task& task, const RunConfig& config, const ProgressCallback& progress = {});
 
+// Several benchmarks (e.g. the rows of an experiment file) as one pool of
+// (job, run) pairs, so no thread idles at the end of a job while another job
+// still has runs to do. Every job's config.threads is ignored: `threads`
+// counts for all. Results per job in run order, the same as runBenchmark's
+// for each job alone, for any thread count. `jobDone(j, results)` is called
+// (serialised, from a worker thread) once all runs of job j have finished,
+// with job j's results; `progress` after every batch and run with the totals
+// over all jobs.
+struct BenchmarkJob {
+  const Task* task = nullptr;
+  RunConfig config;
+};
+std::vector<std::vector<RunResult>> runBenchmarks(const std::vector<BenchmarkJob>& jobs, unsigned threads,
+                                                  const ProgressCallback& progress = {},
+                                                  const std::function<void(std::size_t job, const std::vector<RunResult>&)>& jobDone = {});
+
 // The thread count `threads` stands for (0: all cores, at least 1).
 unsigned resolveThreads(unsigned threads);
 

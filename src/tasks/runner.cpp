@@ -183,48 +183,74 @@ RunResult runOnce(const Task& task, const std::string& algorithm, const evo::Par
 }
 
 std::vector<RunResult> runBenchmark(const Task& task, const RunConfig& config, const ProgressCallback& progress) {
-  checkMaxEvaluations(config.maxEvaluations);
-  const evo::AlgorithmInfo& info = evo::EvolutionAlgorithmFactory::info(config.algorithm);
-  const evo::ParamSet params = evo::parseParams(info.params, config.params, "algorithm " + config.algorithm);
-  // Parameter combinations are checked when an algorithm is built: build one
-  // here, on this thread, so a UserError surfaces before any run starts.
-  info.make(task.problem(), params, annevo::deriveSeed(config.seed, {0}));
+  auto all = runBenchmarks({BenchmarkJob{&task, config}}, config.threads, progress);
+  return std::move(all.front());
+}
 
-  std::vector<RunResult> results(config.runs);
-  if (config.runs == 0) return results;
+std::vector<std::vector<RunResult>> runBenchmarks(const std::vector<BenchmarkJob>& jobs, unsigned threadCount,
+                                                  const ProgressCallback& progress,
+                                                  const std::function<void(std::size_t, const std::vector<RunResult>&)>& jobDone) {
+  // Check every job before any run starts: parameters are checked when an
+  // algorithm is built, so build one per job here, on this thread.
+  struct Prepared {
+    const evo::AlgorithmInfo* info;
+    evo::ParamSet params;
+  };
+  std::vector<Prepared> prepared;
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;  // (job, run), job-major
+  std::vector<std::vector<RunResult>> results(jobs.size());
+  for (std::size_t j = 0; j < jobs.size(); ++j) {
+    const RunConfig& config = jobs[j].config;
+    checkMaxEvaluations(config.maxEvaluations);
+    const evo::AlgorithmInfo& info = evo::EvolutionAlgorithmFactory::info(config.algorithm);
+    evo::ParamSet params = evo::parseParams(info.params, config.params, "algorithm " + config.algorithm);
+    info.make(jobs[j].task->problem(), params, annevo::deriveSeed(config.seed, {0}));
+    prepared.push_back({&info, std::move(params)});
+    results[j].resize(config.runs);
+    for (std::size_t r = 0; r < config.runs; ++r) pairs.emplace_back(j, r);
+  }
+  if (pairs.empty()) return results;
 
   // Threads: `outer` workers take whole runs; each evaluates its batches on
   // `inner` threads (itself plus inner - 1 helpers).
-  const unsigned threads = resolveThreads(config.threads);
-  const unsigned outer = static_cast<unsigned>(std::min<std::size_t>(threads, config.runs));
+  const unsigned threads = resolveThreads(threadCount);
+  const unsigned outer = static_cast<unsigned>(std::min<std::size_t>(threads, pairs.size()));
   const unsigned inner = std::max(1u, threads / outer);
 
-  std::mutex progressMutex;
+  std::mutex progressMutex;  // guards state, remaining and the callbacks
   Progress state;
-  state.runs = config.runs;
-  auto report = [&](std::uint64_t evaluations, bool runDone) {
-    if (!progress) return;
+  state.runs = pairs.size();
+  std::vector<std::size_t> remaining;
+  for (const BenchmarkJob& job : jobs) remaining.push_back(job.config.runs);
+  auto report = [&](std::uint64_t evaluations, std::optional<std::size_t> finishedJob) {
     std::lock_guard lock(progressMutex);
     state.evaluations += evaluations;
-    if (runDone) ++state.runsDone;
-    progress(state);
+    if (finishedJob) {
+      ++state.runsDone;
+      // Every run of the job wrote its result before taking this lock.
+      if (--remaining[*finishedJob] == 0 && jobDone) jobDone(*finishedJob, results[*finishedJob]);
+    }
+    if (progress) progress(state);
   };
 
-  std::atomic<std::size_t> nextRun{0};
-  std::vector<std::exception_ptr> errors(config.runs);
+  std::atomic<std::size_t> next{0};
+  std::vector<std::exception_ptr> errors(pairs.size());
   auto worker = [&] {
     std::optional<BatchPool> pool;
     if (inner > 1) pool.emplace(inner - 1);
-    for (std::size_t r = nextRun.fetch_add(1); r < config.runs; r = nextRun.fetch_add(1)) {
+    for (std::size_t k = next.fetch_add(1); k < pairs.size(); k = next.fetch_add(1)) {
+      const auto [j, r] = pairs[k];
+      const RunConfig& config = jobs[j].config;
       try {
-        results[r] = runWith(task, info, params, annevo::deriveSeed(config.seed, {r}), config.maxEvaluations,
-                             pool ? &*pool : nullptr, config.computeGeneralization,
-                             [&](std::uint64_t n) { report(n, false); });
-        results[r].run = r;
+        results[j][r] = runWith(*jobs[j].task, *prepared[j].info, prepared[j].params,
+                                annevo::deriveSeed(config.seed, {r}), config.maxEvaluations,
+                                pool ? &*pool : nullptr, config.computeGeneralization,
+                                [&](std::uint64_t n) { report(n, std::nullopt); });
+        results[j][r].run = r;
       } catch (...) {
-        errors[r] = std::current_exception();
+        errors[k] = std::current_exception();
       }
-      report(0, true);
+      report(0, j);
     }
   };
   if (outer == 1) {

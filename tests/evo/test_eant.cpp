@@ -134,7 +134,9 @@ TEST(Eant, ExplorationKeepsTheBestHalfPlusTheYoungStructures) {
     for (const auto& m : alg.population().members()) {
       if (m.evaluated) {
         ++kept;
-        if (M == 0) EXPECT_GE(m.fitness, sorted[4]);  // one of the best half
+        if (M == 0) {
+          EXPECT_GE(m.fitness, sorted[4]);  // one of the best half
+        }
       } else {
         ++fresh;
       }

@@ -3,6 +3,8 @@
 // batch, the cap, results independent of the thread count.
 #include <gtest/gtest.h>
 
+#include <mutex>
+
 #include "annevo/error.h"
 #include "annevo/rng.h"
 #include "evo/factory.h"
@@ -110,6 +112,39 @@ TEST(Runner, ResultsDoNotDependOnTheThreadCount) {
       }
     }
   }
+}
+
+// Several jobs in one pool (an experiment file's rows): each job's results
+// are runBenchmark's for that job alone, for any thread count, and jobDone
+// reports every job exactly once with its complete results.
+TEST(Runner, JobsInOnePoolGiveEachJobsOwnResults) {
+  const FirstWeightTask easy(0.8), hard(0.97);
+  tasks::RunConfig a = config(3, 1), b = config(5, 1, "3"), c = config(2, 1);
+  c.seed = 7;
+  const std::vector<tasks::BenchmarkJob> jobs{{&easy, a}, {&hard, b}, {&easy, c}};
+  for (unsigned threads : {1u, 2u, 5u}) {
+    std::vector<int> reported(jobs.size(), 0);
+    std::mutex m;
+    const auto all = tasks::runBenchmarks(jobs, threads, {}, [&](std::size_t j, const std::vector<tasks::RunResult>& r) {
+      std::lock_guard lock(m);
+      ++reported[j];
+      EXPECT_EQ(r.size(), jobs[j].config.runs);
+      for (const tasks::RunResult& res : r) EXPECT_GT(res.evaluations, 0u) << "job " << j << " not complete";
+    });
+    ASSERT_EQ(all.size(), jobs.size());
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+      EXPECT_EQ(reported[j], 1) << "job " << j;
+      const std::vector<tasks::RunResult> alone = tasks::runBenchmark(*jobs[j].task, jobs[j].config);
+      ASSERT_EQ(all[j].size(), alone.size());
+      for (std::size_t r = 0; r < alone.size(); ++r) {
+        EXPECT_EQ(all[j][r].run, r);
+        EXPECT_EQ(all[j][r].seed, alone[r].seed);
+        EXPECT_EQ(all[j][r].evaluations, alone[r].evaluations) << threads << " threads, job " << j << " run " << r;
+        EXPECT_EQ(all[j][r].bestFitness, alone[r].bestFitness);
+      }
+    }
+  }
+  EXPECT_TRUE(tasks::runBenchmarks({}, 2).empty());
 }
 
 TEST(Runner, OneRunEvaluatingItsBatchesInParallelGivesTheSerialResult) {

@@ -202,7 +202,7 @@ std::unique_ptr<tasks::Task> prepare(const Setting& s, const std::string& contex
   }
 }
 
-Outcome run(const Setting& s, const tasks::Task& task, const tasks::ProgressCallback& progress) {
+tasks::RunConfig runConfig(const Setting& s) {
   tasks::RunConfig c;
   c.algorithm = s.algorithm;
   c.params = s.params;
@@ -211,8 +211,12 @@ Outcome run(const Setting& s, const tasks::Task& task, const tasks::ProgressCall
   c.maxEvaluations = s.maxEvaluations;
   c.threads = s.threads;
   c.computeGeneralization = s.fitness == "gruau";
+  return c;
+}
+
+Outcome run(const Setting& s, const tasks::Task& task, const tasks::ProgressCallback& progress) {
   Outcome o;
-  o.results = tasks::runBenchmark(task, c, progress);
+  o.results = tasks::runBenchmark(task, runConfig(s), progress);
   o.summary = tasks::summarize(o.results);
   return o;
 }
@@ -609,16 +613,24 @@ void experiment(const ExperimentOptions& o) {
   printLine(header);
   std::cout.flush();
 
-  std::vector<std::vector<std::string>> table;
-  json rowsJson = json::array();
-  for (std::size_t r = 0; r < ex.rows.size(); ++r) {
+  // All rows' runs go into one pool (tasks::runBenchmarks), so no core idles
+  // while a row's last run finishes; a row is printed as soon as it and every
+  // row above it are done.
+  std::vector<tasks::BenchmarkJob> jobs;
+  for (std::size_t r = 0; r < ex.rows.size(); ++r) jobs.push_back({taskOf[r].get(), runConfig(ex.rows[r].setting)});
+  ProgressLine progress("");
+  std::vector<std::vector<std::string>> table(ex.rows.size());
+  std::vector<char> done(ex.rows.size(), 0);
+  std::size_t printed = 0;
+  auto ratioOf = [&](std::size_t r, const tasks::Summary& sum) {
+    const std::optional<double> refMean = referenceValue(ex.rows[r], "mean");
+    std::optional<double> ratio;
+    if (refMean && *refMean > 0 && sum.meanEvaluations) ratio = *sum.meanEvaluations / *refMean;
+    return ratio;
+  };
+  auto rowDone = [&](std::size_t r, const std::vector<tasks::RunResult>& results) {
     const Row& row = ex.rows[r];
-    Outcome out;
-    {
-      ProgressLine progress("row " + std::to_string(r + 1) + "/" + std::to_string(ex.rows.size()) + ": ");
-      out = run(row.setting, *taskOf[r], progress.callback());
-    }
-    const tasks::Summary& sum = out.summary;
+    const tasks::Summary sum = tasks::summarize(results);
     std::vector<std::string> cells;
     for (const std::string& c : ex.columns) cells.push_back(columnValue(row, c, paramsOf[r]));
     cells.push_back(std::to_string(sum.solved) + "/" + std::to_string(sum.runs));
@@ -630,25 +642,31 @@ void experiment(const ExperimentOptions& o) {
     cells.push_back(optionalNumber(sum.meanEvaluations, true));
     cells.push_back(optionalNumber(sum.medianEvaluations));
     for (const char* k : {"min", "max", "mean", "median"}) cells.push_back(optionalNumber(referenceValue(row, k)));
-    const std::optional<double> refMean = referenceValue(row, "mean");
-    std::optional<double> ratio;
-    if (refMean && *refMean > 0 && sum.meanEvaluations) ratio = *sum.meanEvaluations / *refMean;
+    const std::optional<double> ratio = ratioOf(r, sum);
     char ratioText[32] = "-";
     if (ratio) std::snprintf(ratioText, sizeof ratioText, "%.2f", *ratio);
     cells.push_back(ratioText);
-    printLine(cells);
+    table[r] = std::move(cells);
+    done[r] = 1;
+    if (printed < ex.rows.size() && done[printed]) progress.clear();
+    for (; printed < ex.rows.size() && done[printed]; ++printed) printLine(table[printed]);
     std::cout.flush();
-    table.push_back(cells);
+  };
+  const std::vector<std::vector<tasks::RunResult>> resultsOf =
+      tasks::runBenchmarks(jobs, o.threads, progress.callback(), rowDone);
 
-    json jr = settingJson(row.setting, paramsOf[r]);
+  json rowsJson = json::array();
+  for (std::size_t r = 0; r < ex.rows.size(); ++r) {
+    const Row& row = ex.rows[r];
+    const tasks::Summary sum = tasks::summarize(resultsOf[r]);
     json cols = json::object();
     for (const std::string& c : ex.columns) cols[c] = columnValue(row, c, paramsOf[r]);
     rowsJson.push_back({{"columns", cols},
-                        {"setting", jr},
+                        {"setting", settingJson(row.setting, paramsOf[r])},
                         {"summary", summaryJson(sum)},
                         {"reference", row.reference},
-                        {"mean_ratio", orNull(ratio)},
-                        {"runs", runsJson(out.results)}});
+                        {"mean_ratio", orNull(ratioOf(r, sum))},
+                        {"runs", runsJson(resultsOf[r])}});
   }
 
   if (!o.jsonOut.empty()) {
