@@ -154,6 +154,32 @@ TEST(EvoCli, GruauFitnessReportsGeneralization) {
   EXPECT_NE(r.output.find("generalization"), std::string::npos) << r.output;
 }
 
+// --min-generalization: a solved run's winner holds at least that many of the
+// 625 starts; the value is recorded and range-checked.
+TEST(EvoCli, MinGeneralizationIsTheSolvedThreshold) {
+  const fs::path dir = scratch("mingen");
+  for (const char* n : {"0", "400"}) {
+    const Result r = annevo(std::string("benchmark --task spv --algorithm random-search --runs 4 --fitness gruau "
+                                        "--max-evaluations 3000 --min-generalization ") +
+                            n + " --json " + (dir / (std::string(n) + ".json")).string());
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+  }
+  const json none = json::parse(readFile(dir / "0.json")), many = json::parse(readFile(dir / "400.json"));
+  EXPECT_EQ(none["min_generalization"], 0);
+  EXPECT_EQ(many["min_generalization"], 400);
+  int solvedNone = 0;
+  for (const json& run : none["runs"]) solvedNone += run["solved"].get<bool>();
+  for (const json& run : many["runs"]) {
+    if (!run["solved"].get<bool>()) continue;
+    EXPECT_GE(run["generalization"].get<int>(), 400);
+  }
+  EXPECT_GT(solvedNone, 0);
+  EXPECT_NE(none["runs"], many["runs"]);
+  const Result bad = annevo("benchmark --task spv --algorithm random-search --runs 1 --fitness gruau --min-generalization 700");
+  EXPECT_NE(bad.exitCode, 0);
+  EXPECT_NE(bad.output.find("gruauMinGeneralization"), std::string::npos) << bad.output;
+}
+
 TEST(EvoCli, SavedWinnersAreNetworksThatReadBack) {
   const fs::path dir = scratch("winners");
   const Result r = annevo("benchmark --task spv --algorithm random-search --runs 3 --save-winners " +

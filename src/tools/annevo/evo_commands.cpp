@@ -158,6 +158,7 @@ struct Setting {
   std::optional<double> initialAngle;     // radians; task default when absent
   std::optional<int> netSteps;            // RTNN timesteps per action; task default (1) when absent
   std::optional<std::string> inputTiming; // "immediate" | "latched"; task default (immediate) when absent
+  std::optional<int> minGeneralization;   // gruau fitness: starts a winner must hold; task default (200) when absent
   evo::ParamMap params;
   unsigned threads = 0;
 
@@ -167,6 +168,7 @@ struct Setting {
     o.outputScale = outputScale;
     if (initialAngle) o.initialAngleRad = *initialAngle;
     if (netSteps) o.netStepsPerAction = *netSteps;
+    if (minGeneralization) o.gruauMinGeneralization = *minGeneralization;
     if (inputTiming) {
       const auto t = ann::parseInputTiming(*inputTiming);
       if (!t) throw annevo::UserError("input timing '" + *inputTiming + "': expected 'immediate' or 'latched'");
@@ -265,6 +267,7 @@ json settingJson(const Setting& s, const evo::ParamMap& allParams) {
   if (s.initialAngle) j["initial_angle"] = *s.initialAngle;
   if (s.netSteps) j["net_steps"] = *s.netSteps;
   j["input_timing"] = ann::toString(s.taskOptions().inputTiming);
+  if (s.fitness == "gruau") j["min_generalization"] = s.taskOptions().gruauMinGeneralization;
   return j;
 }
 
@@ -404,7 +407,7 @@ int lineOf(const std::string& text, std::size_t byte) {
 // Keys a row may override (docs/experiments.md).
 const std::set<std::string> kOverridable = {"task",         "algorithm",     "runs",   "seed",   "max_evaluations",
                                             "fitness",      "output_scale",  "initial_angle", "net_steps",
-                                            "input_timing"};
+                                            "input_timing", "min_generalization"};
 
 class ExperimentReader {
  public:
@@ -433,7 +436,7 @@ class ExperimentReader {
     for (const auto& [key, value] : doc.items())
       if (!topKeys.count(key) && !kOverridable.count(key))
         fail("", "unknown key \"" + key + "\" (expected title, source, notes, task, algorithm, runs, seed, "
-                 "max_evaluations, fitness, output_scale, initial_angle, net_steps, input_timing, params, columns, rows)");
+                 "max_evaluations, fitness, output_scale, initial_angle, net_steps, input_timing, min_generalization, params, columns, rows)");
     ex.title = stringOr(doc, "title", "", "");
     ex.source = stringOr(doc, "source", "", "");
     if (doc.contains("notes")) stringOr(doc, "notes", "", "");
@@ -457,7 +460,7 @@ class ExperimentReader {
       for (const auto& [key, value] : jr.items())
         if (key != "params" && key != "reference" && !kOverridable.count(key))
           fail(where, "unknown key \"" + key + "\" (expected params, reference or a top-level setting: task, "
-                      "algorithm, runs, seed, max_evaluations, fitness, output_scale, initial_angle, net_steps, input_timing)");
+                      "algorithm, runs, seed, max_evaluations, fitness, output_scale, initial_angle, net_steps, input_timing, min_generalization)");
       Row row;
       row.setting = top;
       applyOverrides(jr, where + ".", row.setting);
@@ -512,6 +515,8 @@ class ExperimentReader {
     if (j.contains("output_scale")) s.outputScale = real(j, "output_scale", where);
     if (j.contains("initial_angle")) s.initialAngle = real(j, "initial_angle", where);
     if (j.contains("net_steps")) s.netSteps = static_cast<int>(std::min<std::uint64_t>(count(j, "net_steps", where), 1000));
+    if (j.contains("min_generalization"))
+      s.minGeneralization = static_cast<int>(std::min<std::uint64_t>(count(j, "min_generalization", where), 100000));
     if (j.contains("input_timing")) {
       s.inputTiming = stringOr(j, "input_timing", where, "");
       if (!ann::parseInputTiming(*s.inputTiming))
@@ -549,6 +554,7 @@ std::string columnValue(const Row& row, const std::string& column, const evo::Pa
   if (column == "initial_angle") return s.initialAngle ? number(*s.initialAngle) : "default";
   if (column == "net_steps") return s.netSteps ? std::to_string(*s.netSteps) : "default";
   if (column == "input_timing") return s.inputTiming ? *s.inputTiming : "default";
+  if (column == "min_generalization") return s.minGeneralization ? std::to_string(*s.minGeneralization) : "default";
   auto it = allParams.find(column);
   return it == allParams.end() ? "-" : it->second;
 }
@@ -585,7 +591,7 @@ void experiment(const ExperimentOptions& o) {
       if (!kOverridable.count(c) && !all.count(c))
         throw annevo::UserError("column \"" + c + "\" is neither a parameter of " + s.algorithm +
                                     " nor a setting (task, algorithm, runs, seed, max_evaluations, fitness, "
-                                    "output_scale, initial_angle, net_steps, input_timing)",
+                                    "output_scale, initial_angle, net_steps, input_timing, min_generalization)",
                                 o.file);
     paramsOf.push_back(std::move(all));
   }
@@ -730,6 +736,9 @@ void registerEvoCommands(CLI::App& app) {
                     "Pole tasks: immediate (default; a direct link answers the current observation) or latched "
                     "(one timestep later; docs/rtnn.md)")
         ->check(CLI::IsMember({"immediate", "latched"}));
+    sub->add_option("--min-generalization", o->setting.minGeneralization,
+                    "Gruau fitness: generalization starts (of 625) a winner must hold to count as solved "
+                    "(default 200, Stanley & Miikkulainen 2002; 0 = no requirement)");
     sub->add_option("--max-evaluations", o->setting.maxEvaluations, "Evaluations per run before giving up")
         ->capture_default_str()
         ->check(kAtLeastOne);
