@@ -2,6 +2,9 @@
 # The headless runs behind docs/results/simulation.md: every single-robot
 # scenario x algorithm x seed 1..5, SECONDS simulated seconds each, 2 at a time.
 #   docs/results/simulation_runs.sh BUILD_DIR OUT_DIR [SECONDS]
+# Environment: ALGS (default: all six algorithms below), GNARL_PARAMS (extra
+# <Param> elements for both GNARL variants, e.g. the online settings of
+# docs/results/simulation.md).
 # Variants of the shipped scenarios differ only in the algorithm (EANT gets
 # mu=2, lambda=5 so a population of 10 fits; GNARL on food MaxFitness=10) and run without the early stop
 # (stopEvolutionFitness removed) so that every run has the same length.
@@ -14,12 +17,13 @@ mkdir -p "$OUT/scenarios"
 jobs="$OUT/jobs.txt"
 : > "$jobs"
 for scen in food_gathering wall_following obstacle_avoidance; do
-  for alg in gnarl-classic gnarl-island eant neat one-neat random-search; do
+  for alg in ${ALGS:-gnarl-classic gnarl-island eant neat one-neat random-search}; do
     f="$OUT/scenarios/${scen}_$alg.xml"
     extra=""
     [ "$alg" = eant ] && extra='<Param name="mu" value="2"/><Param name="lambda" value="5"/>'
     # GNARL's fmax for the unbounded food fitness (see food_gathering.xml).
     case $scen/$alg in food_gathering/gnarl-*) extra='<Param name="MaxFitness" value="10"/>' ;; esac
+    case $alg in gnarl-*) extra="$extra${GNARL_PARAMS:-}" ;; esac
     sed -e "s|<Param name=\"algorithm\" value=\"[^\"]*\"/>|<Param name=\"algorithm\" value=\"$alg\"/>$extra|" \
         -e '/stopEvolutionFitness/d' "$SRC/scenarios/$scen.xml" > "$f"
     for seed in 1 2 3 4 5; do

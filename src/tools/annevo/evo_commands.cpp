@@ -683,7 +683,7 @@ void experiment(const ExperimentOptions& o) {
   if (!o.markdownOut.empty()) {
     std::ostringstream md;
     if (!ex.title.empty()) md << "## " << ex.title << "\n\n";
-    if (!ex.source.empty()) md << "Source: " << ex.source << ". ";
+    if (!ex.source.empty()) md << "Source: " << ex.source << (ex.source.back() == '.' ? " " : ". ");
     md << "Experiment file: `" << std::filesystem::path(o.file).filename().string()
        << "`. Evaluations to solve over solved runs; \"ref\" columns are the thesis's numbers.\n\n";
     md << "|";
