@@ -212,7 +212,12 @@ class GnarlClassic final : public AbstractGnarl {
 // PopulationSize evaluations.
 class GnarlIsland final : public AbstractGnarl {
  public:
-  using AbstractGnarl::AbstractGnarl;
+  // keepEvaluated (parameter KeepEvaluated, default false = the thesis's
+  // text): the evaluated network itself, unmutated, goes back to the end of
+  // the population instead of a mutant of it (docs/gnarl.md).
+  GnarlIsland(const Problem& problem, const CommonConfig& common, const GnarlConfig& config, std::uint64_t seed,
+              bool keepEvaluated = false)
+      : AbstractGnarl(problem, common, config, seed), keepEvaluated_(keepEvaluated) {}
   std::string name() const override { return "gnarl-island"; }
 
  protected:
@@ -221,6 +226,7 @@ class GnarlIsland final : public AbstractGnarl {
   bool doTell(std::span<const double> fitness) override;
 
  private:
+  bool keepEvaluated_ = false;
   std::size_t sinceGeneration_ = 0;
 };
 

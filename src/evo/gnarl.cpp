@@ -8,6 +8,7 @@
 #include <cmath>
 #include <memory>
 #include <numeric>
+#include <type_traits>
 #include <utility>
 
 namespace evo {
@@ -369,9 +370,9 @@ bool GnarlIsland::doTell(std::span<const double> fitness) {
   pop_.pop_front();
   const ann::RTNN original = evaluated.net;
 
-  // 1. The evaluated network, mutated, to the end; it carries the fitness of
-  //    the evaluation it comes from.
-  mutate(evaluated.net, f);
+  // 1. The evaluated network, mutated (KeepEvaluated: as it is), to the end;
+  //    it carries the fitness of the evaluation it comes from.
+  if (!keepEvaluated_) mutate(evaluated.net, f);
   pop_.push_back({std::move(evaluated.net), f});
   // 2. Delete the member with the lowest fitness (the first such from the
   //    front on ties); members not yet evaluated carry none and are spared.
@@ -401,11 +402,20 @@ AlgorithmInfo gnarlInfo(std::string name, std::string description) {
   info.name = name;
   info.description = std::move(description);
   info.params = GnarlConfig::specs();
+  constexpr bool island = std::is_same_v<Algorithm, GnarlIsland>;
+  if constexpr (island)
+    info.params.push_back(ParamSpec::boolean(
+        "KeepEvaluated", false,
+        "the evaluated network itself, not a mutant, goes back to the end of the population (elitist reading of "
+        "thesis 5.3.2; docs/gnarl.md)"));
   info.make = [name](const Problem& problem, const ParamSet& params,
                      std::uint64_t seed) -> std::unique_ptr<AbstractEvolutionAlgorithm> {
     const CommonConfig common = CommonConfig::from(params);
     const GnarlConfig config = GnarlConfig::from(params, problem, "algorithm " + name);
-    return std::make_unique<Algorithm>(problem, common, config, seed);
+    if constexpr (island)
+      return std::make_unique<Algorithm>(problem, common, config, seed, params.getBool("KeepEvaluated"));
+    else
+      return std::make_unique<Algorithm>(problem, common, config, seed);
   };
   return info;
 }

@@ -589,4 +589,36 @@ TEST(GnarlIslandSelection, EvaluatedNetworkIsMutatedToTheEndWorstIsDeletedAndAMu
   EXPECT_EQ(a.generation(), 0u);
 }
 
+// KeepEvaluated: the evaluated network goes back unmutated (then the worst is
+// deleted and a mutated clone follows, as without it).
+TEST(GnarlIslandSelection, KeepEvaluatedPutsTheEvaluatedNetworkBackUnchanged) {
+  evo::CommonConfig common;
+  common.populationSize = 4;
+  GnarlConfig config;
+  config.likelihood = 1.0;
+  config.maxFitness = 100.0;
+  evo::GnarlIsland a(evo::Problem{3, 1, 100.0}, common, config, 9, /*keepEvaluated=*/true);
+  a.init();
+  const RTNN second = a.population()[1].net;
+  a.ask();
+  a.tell(std::vector<double>{10});  // the kept first network is the only scored member: deleted
+  ASSERT_EQ(a.population().size(), 4u);
+  EXPECT_EQ(a.population()[3].fitness, 10.0);
+  a.ask();
+  a.tell(std::vector<double>{30});  // the clone carrying 10 is now the worst
+  ASSERT_EQ(a.population().size(), 4u);
+  EXPECT_TRUE(a.population()[2].net.sameNetwork(second));
+  EXPECT_EQ(a.population()[2].fitness, 30.0);
+  EXPECT_FALSE(a.population()[3].net.sameNetwork(second));
+  EXPECT_EQ(a.population()[3].fitness, 30.0);
+  // Registered as a parameter of gnarl-island only.
+  auto has = [](const std::string& alg) {
+    for (const auto& p : evo::EvolutionAlgorithmFactory::info(alg).params)
+      if (p.name == "KeepEvaluated") return true;
+    return false;
+  };
+  EXPECT_TRUE(has("gnarl-island"));
+  EXPECT_FALSE(has("gnarl-classic"));
+}
+
 }  // namespace
