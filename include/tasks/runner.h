@@ -97,9 +97,9 @@ struct BenchmarkJob {
   const Task* task = nullptr;
   RunConfig config;
 };
-std::vector<std::vector<RunResult>> runBenchmarks(const std::vector<BenchmarkJob>& jobs, unsigned threads,
-                                                  const ProgressCallback& progress = {},
-                                                  const std::function<void(std::size_t job, const std::vector<RunResult>&)>& jobDone = {});
+std::vector<std::vector<RunResult>> runBenchmarks(
+    const std::vector<BenchmarkJob>& jobs, unsigned threads, const ProgressCallback& progress = {},
+    const std::function<void(std::size_t job, const std::vector<RunResult>&)>& jobDone = {});
 
 // The thread count `threads` stands for (0: all cores, at least 1).
 unsigned resolveThreads(unsigned threads);

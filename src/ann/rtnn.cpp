@@ -50,9 +50,7 @@ std::optional<InputTiming> parseInputTiming(std::string_view name) {
   return std::nullopt;
 }
 
-const char* toString(InputTiming timing) {
-  return timing == InputTiming::Immediate ? "immediate" : "latched";
-}
+const char* toString(InputTiming timing) { return timing == InputTiming::Immediate ? "immediate" : "latched"; }
 
 std::string_view toString(NeuronType t) {
   switch (t) {

@@ -177,15 +177,16 @@ DriverConfig DriverConfig::fromParams(const sim::ParamMap& params, const sim::Ro
   // Every key under the driver's prefixes must be one of the above.
   for (const auto& [key, value] : params) {
     if (!isDriverParam(key)) continue;
-    bool known = key == "inputs" || key == "netStepsPerTick" || key == "inputTiming" || key == "output.scale" || key == "output.shift" ||
-                 key == "output.range" || key == "food.camera" || key == "food.color" || key == "food.tolerance" ||
-                 key == "food.range" || key == "food.sectors";
+    bool known = key == "inputs" || key == "netStepsPerTick" || key == "inputTiming" || key == "output.scale" ||
+                 key == "output.shift" || key == "output.range" || key == "food.camera" || key == "food.color" ||
+                 key == "food.tolerance" || key == "food.range" || key == "food.sectors";
     for (const std::string& name : names)
       for (const char* f : {"scale", "shift", "range"})
         if (key == "input." + name + "." + f) known = true;
     if (!known)
-      throw error(key, "a driver parameter (inputs, input.GROUP.scale|shift|range, output.scale|shift|range, "
-                       "food.camera|color|tolerance|range|sectors, netStepsPerTick, inputTiming)",
+      throw error(key,
+                  "a driver parameter (inputs, input.GROUP.scale|shift|range, output.scale|shift|range, "
+                  "food.camera|color|tolerance|range|sectors, netStepsPerTick, inputTiming)",
                   value);
   }
   return c;

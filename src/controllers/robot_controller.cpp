@@ -324,7 +324,9 @@ void AnnDriverController::initialize() {
   for (const auto& [key, value] : params()) {
     if (key == "network") continue;
     if (!DriverConfig::isDriverParam(key))
-      throw paramError(key, "network or a driver parameter (inputs, input.*, output.*, food.*, netStepsPerTick, inputTiming)", value);
+      throw paramError(
+          key, "network or a driver parameter (inputs, input.*, output.*, food.*, netStepsPerTick, inputTiming)",
+          value);
     driverParams[key] = value;
   }
   driver_ = std::make_unique<AnnDriver>(DriverConfig::fromParams(driverParams, robot(), error));

@@ -187,9 +187,7 @@ struct Simulation::Impl : GameManager {
   Vec3 objectPosition(ObjectId id) const override { return world->objectPosition(id); }
   std::vector<ObjectId> objects() const override { return world->objectIds(); }
   Bounds arenaBounds() const override { return world->bounds(); }
-  bool floorIsFree(double x, double y, double clearance) const override {
-    return world->floorIsFree(x, y, clearance);
-  }
+  bool floorIsFree(double x, double y, double clearance) const override { return world->floorIsFree(x, y, clearance); }
   const std::string& outputDir() const override { return options.outputDir; }
   std::uint64_t seed() const override { return runSeed; }
   annevo::Rng componentRng(const std::string& name) const override {

@@ -203,7 +203,8 @@ double footprintDistance(dGeomID g, double x, double y) {
       dGeomCylinderGetParams(g, &radius, &length);
       return std::max(std::hypot(px, py) - radius, 0.0);
     }
-    case dSphereClass: return std::max(std::hypot(px, py) - dGeomSphereGetRadius(g), 0.0);
+    case dSphereClass:
+      return std::max(std::hypot(px, py) - dGeomSphereGetRadius(g), 0.0);
     default: {
       dReal aabb[6];
       dGeomGetAABB(g, aabb);

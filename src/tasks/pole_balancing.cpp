@@ -59,9 +59,8 @@ constexpr std::size_t inputCount() {
 // the bounds. No virtual call and no allocation per action
 // (bench/bench_polecart.cpp).
 template <int Poles, bool Velocities>
-std::uint64_t runLoop(const ann::CompiledNet& model, ann::NetState& state, CartPoleState s,
-                      std::uint64_t maxSteps, double outputScale, int netSteps, ann::InputTiming timing,
-                      std::span<double> jiggles) {
+std::uint64_t runLoop(const ann::CompiledNet& model, ann::NetState& state, CartPoleState s, std::uint64_t maxSteps,
+                      double outputScale, int netSteps, ann::InputTiming timing, std::span<double> jiggles) {
   constexpr std::size_t kIn = inputCount<Poles, Velocities>();
   std::array<double, kIn> in{};
   double out = 0.0;

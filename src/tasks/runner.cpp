@@ -187,9 +187,9 @@ std::vector<RunResult> runBenchmark(const Task& task, const RunConfig& config, c
   return std::move(all.front());
 }
 
-std::vector<std::vector<RunResult>> runBenchmarks(const std::vector<BenchmarkJob>& jobs, unsigned threadCount,
-                                                  const ProgressCallback& progress,
-                                                  const std::function<void(std::size_t, const std::vector<RunResult>&)>& jobDone) {
+std::vector<std::vector<RunResult>> runBenchmarks(
+    const std::vector<BenchmarkJob>& jobs, unsigned threadCount, const ProgressCallback& progress,
+    const std::function<void(std::size_t, const std::vector<RunResult>&)>& jobDone) {
   // Check every job before any run starts: parameters are checked when an
   // algorithm is built, so build one per job here, on this thread.
   struct Prepared {
@@ -243,9 +243,8 @@ std::vector<std::vector<RunResult>> runBenchmarks(const std::vector<BenchmarkJob
       const RunConfig& config = jobs[j].config;
       try {
         results[j][r] = runWith(*jobs[j].task, *prepared[j].info, prepared[j].params,
-                                annevo::deriveSeed(config.seed, {r}), config.maxEvaluations,
-                                pool ? &*pool : nullptr, config.computeGeneralization,
-                                [&](std::uint64_t n) { report(n, std::nullopt); });
+                                annevo::deriveSeed(config.seed, {r}), config.maxEvaluations, pool ? &*pool : nullptr,
+                                config.computeGeneralization, [&](std::uint64_t n) { report(n, std::nullopt); });
         results[j][r].run = r;
       } catch (...) {
         errors[k] = std::current_exception();

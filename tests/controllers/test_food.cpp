@@ -72,11 +72,11 @@ TEST(GlobalFoodController, PlacesNoFoodInsideMapBodies) {
       "<Robot type=\"epuck\" name=\"r0\" x=\"-0.3\" y=\"0.3\" yaw=\"0\"/></Scenario>",
       "");
   sim::GameManager& gm = s->gameManager();
-  EXPECT_FALSE(gm.floorIsFree(0.25, 0.25, 0.01));   // inside the box
-  EXPECT_FALSE(gm.floorIsFree(-0.01, 0.25, 0.02));  // overlapping its west edge at x = 0
-  EXPECT_TRUE(gm.floorIsFree(-0.03, 0.25, 0.02));   // just beside it
-  EXPECT_FALSE(gm.floorIsFree(-0.25, -0.25, 0.01)); // inside the pillar
-  EXPECT_FALSE(gm.floorIsFree(0.49, 0.0, 0.02));    // into the east wall
+  EXPECT_FALSE(gm.floorIsFree(0.25, 0.25, 0.01));    // inside the box
+  EXPECT_FALSE(gm.floorIsFree(-0.01, 0.25, 0.02));   // overlapping its west edge at x = 0
+  EXPECT_TRUE(gm.floorIsFree(-0.03, 0.25, 0.02));    // just beside it
+  EXPECT_FALSE(gm.floorIsFree(-0.25, -0.25, 0.01));  // inside the pillar
+  EXPECT_FALSE(gm.floorIsFree(0.49, 0.0, 0.02));     // into the east wall
   EXPECT_TRUE(gm.floorIsFree(0.0, -0.25, 0.02));
   EXPECT_FALSE(gm.floorIsFree(0.315, -0.25, 0.001));  // the diamond's corner reaches x = 0.321
   EXPECT_TRUE(gm.floorIsFree(0.3, -0.2, 0.01));       // its side is 0.021 away (an unturned box's corner)

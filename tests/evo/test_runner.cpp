@@ -125,12 +125,13 @@ TEST(Runner, JobsInOnePoolGiveEachJobsOwnResults) {
   for (unsigned threads : {1u, 2u, 5u}) {
     std::vector<int> reported(jobs.size(), 0);
     std::mutex m;
-    const auto all = tasks::runBenchmarks(jobs, threads, {}, [&](std::size_t j, const std::vector<tasks::RunResult>& r) {
-      std::lock_guard lock(m);
-      ++reported[j];
-      EXPECT_EQ(r.size(), jobs[j].config.runs);
-      for (const tasks::RunResult& res : r) EXPECT_GT(res.evaluations, 0u) << "job " << j << " not complete";
-    });
+    const auto all =
+        tasks::runBenchmarks(jobs, threads, {}, [&](std::size_t j, const std::vector<tasks::RunResult>& r) {
+          std::lock_guard lock(m);
+          ++reported[j];
+          EXPECT_EQ(r.size(), jobs[j].config.runs);
+          for (const tasks::RunResult& res : r) EXPECT_GT(res.evaluations, 0u) << "job " << j << " not complete";
+        });
     ASSERT_EQ(all.size(), jobs.size());
     for (std::size_t j = 0; j < jobs.size(); ++j) {
       EXPECT_EQ(reported[j], 1) << "job " << j;

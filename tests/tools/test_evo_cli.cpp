@@ -175,7 +175,8 @@ TEST(EvoCli, MinGeneralizationIsTheSolvedThreshold) {
   }
   EXPECT_GT(solvedNone, 0);
   EXPECT_NE(none["runs"], many["runs"]);
-  const Result bad = annevo("benchmark --task spv --algorithm random-search --runs 1 --fitness gruau --min-generalization 700");
+  const Result bad =
+      annevo("benchmark --task spv --algorithm random-search --runs 1 --fitness gruau --min-generalization 700");
   EXPECT_NE(bad.exitCode, 0);
   EXPECT_NE(bad.output.find("gruauMinGeneralization"), std::string::npos) << bad.output;
 }

@@ -157,8 +157,8 @@ struct Setting {
   double outputScale = 1.0;
   std::optional<double> initialAngle;     // radians; task default when absent
   std::optional<int> netSteps;            // RTNN timesteps per action; task default (1) when absent
-  std::optional<std::string> inputTiming; // "immediate" | "latched"; task default (immediate) when absent
-  std::optional<int> minGeneralization;   // gruau fitness: starts a winner must hold; task default (200) when absent
+  std::optional<std::string> inputTiming;  // "immediate" | "latched"; task default (immediate) when absent
+  std::optional<int> minGeneralization;    // gruau fitness: starts a winner must hold; task default (200) when absent
   evo::ParamMap params;
   unsigned threads = 0;
 
@@ -405,9 +405,9 @@ int lineOf(const std::string& text, std::size_t byte) {
 }
 
 // Keys a row may override (docs/experiments.md).
-const std::set<std::string> kOverridable = {"task",         "algorithm",     "runs",   "seed",   "max_evaluations",
-                                            "fitness",      "output_scale",  "initial_angle", "net_steps",
-                                            "input_timing", "min_generalization"};
+const std::set<std::string> kOverridable = {
+    "task",         "algorithm",     "runs",      "seed",         "max_evaluations",   "fitness",
+    "output_scale", "initial_angle", "net_steps", "input_timing", "min_generalization"};
 
 class ExperimentReader {
  public:
@@ -435,8 +435,10 @@ class ExperimentReader {
     static const std::set<std::string> topKeys = {"title", "source", "notes", "params", "columns", "rows"};
     for (const auto& [key, value] : doc.items())
       if (!topKeys.count(key) && !kOverridable.count(key))
-        fail("", "unknown key \"" + key + "\" (expected title, source, notes, task, algorithm, runs, seed, "
-                 "max_evaluations, fitness, output_scale, initial_angle, net_steps, input_timing, min_generalization, params, columns, rows)");
+        fail("", "unknown key \"" + key +
+                     "\" (expected title, source, notes, task, algorithm, runs, seed, "
+                     "max_evaluations, fitness, output_scale, initial_angle, net_steps, input_timing, "
+                     "min_generalization, params, columns, rows)");
     ex.title = stringOr(doc, "title", "", "");
     ex.source = stringOr(doc, "source", "", "");
     if (doc.contains("notes")) stringOr(doc, "notes", "", "");
@@ -459,8 +461,10 @@ class ExperimentReader {
       if (!jr.is_object()) fail(where, "expected an object");
       for (const auto& [key, value] : jr.items())
         if (key != "params" && key != "reference" && !kOverridable.count(key))
-          fail(where, "unknown key \"" + key + "\" (expected params, reference or a top-level setting: task, "
-                      "algorithm, runs, seed, max_evaluations, fitness, output_scale, initial_angle, net_steps, input_timing, min_generalization)");
+          fail(where, "unknown key \"" + key +
+                          "\" (expected params, reference or a top-level setting: task, "
+                          "algorithm, runs, seed, max_evaluations, fitness, output_scale, initial_angle, net_steps, "
+                          "input_timing, min_generalization)");
       Row row;
       row.setting = top;
       applyOverrides(jr, where + ".", row.setting);
