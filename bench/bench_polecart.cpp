@@ -45,6 +45,10 @@ void BM_DoublePoleThroughTask(benchmark::State& st) {
   tasks::TaskOptions o;
   o.outputScale = kOutputScale;
   o.successSteps = kActions;
+  // The LQR net and the bare loop below answer the previous observation (the
+  // latched input timing); the immediate default differs only by copying the
+  // 6 inputs into the states before the step.
+  o.inputTiming = ann::InputTiming::Latched;
   const auto task = tasks::makeTask("dpv", o);
   const ann::RTNN net = lqrNet();
   std::uint64_t actions = 0;
