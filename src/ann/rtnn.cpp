@@ -494,12 +494,17 @@ ANN_STEP_SCALAR void step(const CompiledNet& net, NetState& state, std::span<con
   stepKernel(net, state, input, output);
 }
 
+// InputTiming::Immediate: the inputs become the current states before the
+// update, so the update already reads them. A size mismatch is left to the
+// kernel's check.
+static inline void presentInputs(std::size_t inputs, NetState& state, std::span<const double> input, InputTiming timing) {
+  if (timing == InputTiming::Immediate && input.size() == inputs && state.current.size() >= inputs)
+    std::copy(input.begin(), input.end(), state.current.begin());
+}
+
 ANN_STEP_SCALAR void step(const CompiledNet& net, NetState& state, std::span<const double> input,
                           std::span<double> output, InputTiming timing) {
-  // Immediate: the inputs become the current states first, so this update
-  // already reads them. A size mismatch is left to the kernel's check.
-  if (timing == InputTiming::Immediate && input.size() == net.inputs && state.current.size() >= net.inputs)
-    for (std::size_t i = 0; i < net.inputs; ++i) state.current[i] = input[i];
+  presentInputs(net.inputs, state, input, timing);
   stepKernel(net, state, input, output);
 }
 
@@ -525,8 +530,7 @@ ANN_STEP_SCALAR void RTNN::timestep(std::span<const double> input, std::span<dou
 }
 
 void RTNN::timestep(std::span<const double> input, std::span<double> output, InputTiming timing) {
-  if (timing == InputTiming::Immediate && input.size() == incount_)
-    std::copy(input.begin(), input.end(), state_.current.begin());
+  presentInputs(incount_, state_, input, timing);
   timestep(input, output);
 }
 
