@@ -497,7 +497,8 @@ ANN_STEP_SCALAR void step(const CompiledNet& net, NetState& state, std::span<con
 // InputTiming::Immediate: the inputs become the current states before the
 // update, so the update already reads them. A size mismatch is left to the
 // kernel's check.
-static inline void presentInputs(std::size_t inputs, NetState& state, std::span<const double> input, InputTiming timing) {
+static inline void presentInputs(std::size_t inputs, NetState& state, std::span<const double> input,
+                                 InputTiming timing) {
   if (timing == InputTiming::Immediate && input.size() == inputs && state.current.size() >= inputs)
     std::copy(input.begin(), input.end(), state.current.begin());
 }
