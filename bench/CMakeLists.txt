@@ -9,3 +9,11 @@ foreach(src ${BENCH_SOURCES})
     target_link_libraries(${name} PRIVATE swarmsim_core)
   endif()
 endforeach()
+
+# Smoke tests: every bench program runs briefly and fails if a benchmark
+# reported an error (bench::CheckedReporter). Times are not checked.
+foreach(src ${BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_test(NAME bench_smoke.${name} COMMAND ${name} --benchmark_min_time=0.01)
+  set_tests_properties(bench_smoke.${name} PROPERTIES LABELS bench TIMEOUT 300)
+endforeach()

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "ann/rtnn.h"
+#include "checked_reporter.h"
 #include "tasks/cartpole.h"
 #include "tasks/registry.h"
 
@@ -155,10 +156,10 @@ BENCHMARK(BM_DoublePoleThroughTask)->Unit(benchmark::kMillisecond)->MinTime(0.5)
 
 // Console output plus, at the end, the best rate of each benchmark over its
 // repetitions and the ratio bare / task.
-class RatioReporter : public benchmark::ConsoleReporter {
+class RatioReporter : public bench::CheckedReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
+    CheckedReporter::ReportRuns(runs);
     for (const Run& r : runs) {
       if (r.run_type != Run::RT_Iteration) continue;
       auto it = r.counters.find("actions/s");
@@ -193,5 +194,5 @@ int main(int argc, char** argv) {
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
-  return 0;
+  return reporter.exitCode();
 }

@@ -27,6 +27,7 @@
 
 #include "ann/rtnn.h"
 #include "annevo/rng.h"
+#include "checked_reporter.h"
 
 namespace {
 
@@ -240,10 +241,10 @@ void paired(benchmark::State& st, Config c) {
 }
 
 // Console output as usual, plus a record of ns per link update for the summary.
-class SummaryReporter : public benchmark::ConsoleReporter {
+class SummaryReporter : public bench::CheckedReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
+    CheckedReporter::ReportRuns(runs);
     for (const Run& r : runs) {
       if (r.error_occurred || r.run_type != Run::RT_Iteration) continue;
       if (r.counters.count("step/base") != 0) {
@@ -328,5 +329,5 @@ int main(int argc, char** argv) {
   benchmark::RunSpecifiedBenchmarks(&reporter);
   reporter.printSummary();
   benchmark::Shutdown();
-  return 0;
+  return reporter.exitCode();
 }

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <map>
 
+#include "checked_reporter.h"
 #include "tasks/registry.h"
 #include "tasks/runner.h"
 
@@ -50,7 +51,8 @@ BENCHMARK(BM_Runner)->ArgsProduct({{0, 1}, {1, 2}})->UseRealTime()->Unit(benchma
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
+  bench::CheckedReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   for (int w : {0, 1}) {
     auto one = g_rate.find({w, 1}), two = g_rate.find({w, 2});
@@ -58,5 +60,5 @@ int main(int argc, char** argv) {
     std::printf("%-13s %.0f evaluations/s on 1 thread, %.0f on 2: speed-up %.2fx\n",
                 w == 0 ? "over runs" : "within batch", one->second, two->second, two->second / one->second);
   }
-  return 0;
+  return reporter.exitCode();
 }

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "annevo/rng.h"
+#include "checked_reporter.h"
 #include "sim/config.h"
 #include "sim/simulation.h"
 
@@ -230,10 +231,10 @@ BENCHMARK(BM_Host)->Arg(1)->Arg(10)->Arg(50)->MinTime(1.0);
 BENCHMARK(BM_BareOde)->Arg(1)->Arg(10)->Arg(50)->MinTime(1.0);
 
 // Collects steps/s to print the host/bare ratios after the usual table.
-class RatioReporter : public benchmark::ConsoleReporter {
+class RatioReporter : public bench::CheckedReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
+    CheckedReporter::ReportRuns(runs);
     for (const auto& r : runs) {
       const std::string name = r.benchmark_name();
       const auto slash = name.find('/');
@@ -263,5 +264,5 @@ int main(int argc, char** argv) {
                 hw > 0 ? bw / hw : 0, h * kDt, hw * kDt);
   }
   benchmark::Shutdown();
-  return 0;
+  return reporter.exitCode();
 }
