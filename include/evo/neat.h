@@ -1,7 +1,7 @@
 // evo::Neat — NeuroEvolution of Augmenting Topologies, registered as "neat"
 // (thesis 4.3; Stanley & Miikkulainen 2002). docs/neat.md has every choice.
 //
-// One generation (doTell):
+// One generation (SpeciatedAlgorithm::doTell, speciated.h):
 //  1. Fitness sharing and offspring per species (eq. 4.7-4.9), champions,
 //     parents from the best 20% of a species (planReproduction).
 //  2. Representatives: a random member of each species of the evaluated
@@ -24,6 +24,7 @@
 #include "evo/factory.h"
 #include "evo/neat_genome.h"
 #include "evo/neat_species.h"
+#include "evo/speciated.h"
 
 namespace evo {
 
@@ -37,42 +38,37 @@ struct NeatConfig {
   NeatCrossoverConfig crossover;
   NeatMutationConfig mutation;
   ReproductionConfig reproduction;
-  double mateOnlyProbability = 0.2;     // crossover offspring left unmutated
-  double initialWeightRange = 1.0;      // start weights U(-r, r)
-  double weightScale = 1.0;             // decoded weight = gene weight x scale (4.9: NEAT's steep sigmoid)
-  bool runWideInnovations = false;      // InnovationMemory = run (else generation)
+  double mateOnlyProbability = 0.2;  // crossover offspring left unmutated
+  double initialWeightRange = 1.0;   // start weights U(-r, r)
+  double weightScale = 1.0;          // decoded weight = gene weight x scale (4.9: NEAT's steep sigmoid)
+  bool runWideInnovations = false;   // InnovationMemory = run (else generation)
 
   static std::vector<ParamSpec> specs();
   static NeatConfig from(const ParamSet& params);
+  SpeciationSettings speciation() const { return {compatibilityThreshold, reproduction, mateOnlyProbability}; }
 };
 
-class Neat final : public AbstractEvolutionAlgorithm {
+class Neat final : public SpeciatedAlgorithm<NeatGenome> {
  public:
   Neat(Problem problem, CommonConfig common, NeatConfig config, std::uint64_t seed);
 
   std::string name() const override { return "neat"; }
   const NeatConfig& config() const { return config_; }
-  const std::vector<NeatGenome>& population() const { return population_; }
-  const std::vector<NeatSpecies>& species() const { return species_; }
   const InnovationRecord& innovations() const { return record_; }
 
  protected:
-  void doInit() override;
-  std::vector<ann::RTNN> doAsk() override;
-  bool doTell(std::span<const double> fitness) override;
+  void resetGenomeState() override;
+  NeatGenome initialGenome(annevo::Rng& rng) override;
+  ann::RTNN decode(const NeatGenome& genome) const override;
+  double distance(const NeatGenome& a, const NeatGenome& b) const override;
+  void mutate(NeatGenome& genome, annevo::Rng& rng) override;
+  NeatGenome cross(const NeatGenome& mother, double motherFitness, const NeatGenome& father, double fatherFitness,
+                   annevo::Rng& rng) override;
+  void beforeBreeding() override;
 
  private:
-  double distance(const NeatGenome& a, const NeatGenome& b) const {
-    return neatDistance(a, b, config_.compatibility);
-  }
-
   NeatConfig config_;
-  std::vector<NeatGenome> population_;
-  std::vector<NeatSpecies> species_;
   InnovationRecord record_;
-  PopulationProgress progress_;
-  int nextSpeciesId_ = 0;
-  std::size_t generationCount_ = 0;
 };
 
 }  // namespace evo

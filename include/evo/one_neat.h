@@ -45,6 +45,7 @@
 #include "evo/neat.h"
 #include "evo/neat_genome.h"
 #include "evo/neat_species.h"
+#include "evo/speciated.h"
 
 namespace evo {
 
@@ -52,8 +53,8 @@ namespace evo {
 // rates are not self-adapted: they drift upwards under selection (a split
 // link changes the net's function little) and the genomes bloat.
 struct ChromosomeModifiers {
-  double weightRate = 0.9;    // per gene: chance its weight is perturbed in a weight mutation
-  double sigma = 1.0;         // weight perturbation N(0, sigma)
+  double weightRate = 0.9;  // per gene: chance its weight is perturbed in a weight mutation
+  double sigma = 1.0;       // weight perturbation N(0, sigma)
 };
 
 struct Chromosome {
@@ -76,8 +77,8 @@ struct OneNeatGenome {
 struct OneNeatConfig {
   std::size_t chromosomeCount = 3;
   bool metaMutation = true;
-  double metaTau = 0.2;                     // log-normal learning rate of the modifiers
-  ChromosomeModifiers initial;              // every chromosome's modifiers at the start
+  double metaTau = 0.2;         // log-normal learning rate of the modifiers
+  ChromosomeModifiers initial;  // every chromosome's modifiers at the start
   double addNodeProbability = 0.03;
   double addLinkProbability = 0.05;
   double weightMutationProbability = 0.8;
@@ -89,13 +90,14 @@ struct OneNeatConfig {
   double reenableProbability = 0.25;
   double mateOnlyProbability = 0.2;
   double weightScale = 1.0;
-  int maxNeuronId = 1 << 30;                // new neuron ids are drawn from [inputs + outputs, this]
-  CompatibilityConfig compatibility;        // c1 unused
+  int maxNeuronId = 1 << 30;          // new neuron ids are drawn from [inputs + outputs, this]
+  CompatibilityConfig compatibility;  // c1 unused
   double compatibilityThreshold = 3.0;
   ReproductionConfig reproduction;
 
   static std::vector<ParamSpec> specs();
   static OneNeatConfig from(const ParamSet& params);
+  SpeciationSettings speciation() const { return {compatibilityThreshold, reproduction, mateOnlyProbability}; }
 };
 
 // Minimal start: every input linked to every output (weights
@@ -105,10 +107,10 @@ std::string checkOneNeatGenome(const OneNeatGenome& genome, const Problem& probl
 
 // Mutation steps (see the overview); each returns whether it changed the genome.
 void metaMutateOneNeat(OneNeatGenome& genome, const OneNeatConfig& config, annevo::Rng& rng);
-bool oneNeatAddNode(OneNeatGenome& genome, std::size_t chromosome, const Problem& problem,
-                    const OneNeatConfig& config, annevo::Rng& rng);
-bool oneNeatAddLink(OneNeatGenome& genome, std::size_t chromosome, const Problem& problem,
-                    const OneNeatConfig& config, annevo::Rng& rng);
+bool oneNeatAddNode(OneNeatGenome& genome, std::size_t chromosome, const Problem& problem, const OneNeatConfig& config,
+                    annevo::Rng& rng);
+bool oneNeatAddLink(OneNeatGenome& genome, std::size_t chromosome, const Problem& problem, const OneNeatConfig& config,
+                    annevo::Rng& rng);
 void oneNeatMutateWeights(OneNeatGenome& genome, const OneNeatConfig& config, annevo::Rng& rng);
 bool oneNeatMoveGene(OneNeatGenome& genome, annevo::Rng& rng);
 void mutateOneNeat(OneNeatGenome& genome, const Problem& problem, const OneNeatConfig& config, annevo::Rng& rng);
@@ -122,31 +124,24 @@ double oneNeatDistance(const OneNeatGenome& a, const OneNeatGenome& b, const Com
 ann::RTNN decodeOneNeatGenome(const OneNeatGenome& genome, const Problem& problem, const CommonConfig& common,
                               double weightScale);
 
-class OneNeat final : public AbstractEvolutionAlgorithm {
+// The generation is NEAT's (SpeciatedAlgorithm); only the genome differs.
+class OneNeat final : public SpeciatedAlgorithm<OneNeatGenome> {
  public:
   OneNeat(Problem problem, CommonConfig common, OneNeatConfig config, std::uint64_t seed);
 
   std::string name() const override { return "one-neat"; }
   const OneNeatConfig& config() const { return config_; }
-  const std::vector<OneNeatGenome>& population() const { return population_; }
-  const std::vector<NeatSpecies>& species() const { return species_; }
 
  protected:
-  void doInit() override;
-  std::vector<ann::RTNN> doAsk() override;
-  bool doTell(std::span<const double> fitness) override;
+  OneNeatGenome initialGenome(annevo::Rng& rng) override;
+  ann::RTNN decode(const OneNeatGenome& genome) const override;
+  double distance(const OneNeatGenome& a, const OneNeatGenome& b) const override;
+  void mutate(OneNeatGenome& genome, annevo::Rng& rng) override;
+  OneNeatGenome cross(const OneNeatGenome& mother, double motherFitness, const OneNeatGenome& father,
+                      double fatherFitness, annevo::Rng& rng) override;
 
  private:
-  double distance(const OneNeatGenome& a, const OneNeatGenome& b) const {
-    return oneNeatDistance(a, b, config_.compatibility);
-  }
-
   OneNeatConfig config_;
-  std::vector<OneNeatGenome> population_;
-  std::vector<NeatSpecies> species_;
-  PopulationProgress progress_;
-  int nextSpeciesId_ = 0;
-  std::size_t generationCount_ = 0;
 };
 
 }  // namespace evo

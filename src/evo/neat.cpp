@@ -10,18 +10,22 @@ namespace evo {
 std::vector<ParamSpec> neatSelectionSpecs(double c3, double threshold) {
   return {
       ParamSpec::real("CompatibilityDisjoint", 1.0, 0.0, 1e6, "c2 of eq. 4.6 (disjoint genes; NEAT paper 1.0)"),
-      ParamSpec::real("CompatibilityWeight", c3, 0.0, 1e6,
-                      "c3 of eq. 4.6 (mean weight difference; NEAT paper 0.4, 3.0 for the double pole without velocities)"),
+      ParamSpec::real(
+          "CompatibilityWeight", c3, 0.0, 1e6,
+          "c3 of eq. 4.6 (mean weight difference; NEAT paper 0.4, 3.0 for the double pole without velocities)"),
       ParamSpec::real("CompatibilityThreshold", threshold, 1e-9, 1e6,
                       "delta_t of thesis 4.3.3 (NEAT paper 3.0, 4.0 for the double pole without velocities)"),
       ParamSpec::integer("SmallGenomeSize", 20, 0, 1000000,
                          "N of eq. 4.6 is 1 when both genomes have fewer genes than this (NEAT paper: 20)"),
       ParamSpec::real("SurvivalThreshold", 0.2, 0.0, 1.0,
                       "the best floor(x |S|) + 1 members of a species may be parents (Stanley's NEAT 0.2)"),
-      ParamSpec::real("MutateOnlyProbability", 0.25, 0.0, 1.0, "offspring by mutation without crossover (NEAT paper 25%)"),
-      ParamSpec::real("InterspeciesMatingRate", 0.001, 0.0, 1.0, "second parent from another species (NEAT paper 0.001)"),
-      ParamSpec::integer("ChampionMinSpeciesSize", 6, 1, 1000000,
-                         "a species with at least this many members keeps its champion unchanged (NEAT paper: more than 5)"),
+      ParamSpec::real("MutateOnlyProbability", 0.25, 0.0, 1.0,
+                      "offspring by mutation without crossover (NEAT paper 25%)"),
+      ParamSpec::real("InterspeciesMatingRate", 0.001, 0.0, 1.0,
+                      "second parent from another species (NEAT paper 0.001)"),
+      ParamSpec::integer(
+          "ChampionMinSpeciesSize", 6, 1, 1000000,
+          "a species with at least this many members keeps its champion unchanged (NEAT paper: more than 5)"),
       ParamSpec::integer("SpeciesDropoffAge", 15, 1, 1000000,
                          "generations without improvement after which a species stops reproducing (NEAT paper 15)"),
       ParamSpec::integer("PopulationDropoffAge", 20, 0, 1000000,
@@ -45,8 +49,8 @@ std::vector<ParamSpec> NeatConfig::specs() {
   std::vector<ParamSpec> s = CommonConfig::specs(150);
   s.push_back(ParamSpec::real("CompatibilityExcess", 1.0, 0.0, 1e6, "c1 of eq. 4.6 (excess genes; NEAT paper 1.0)"));
   for (ParamSpec& p : neatSelectionSpecs(0.4, 3.0)) s.push_back(std::move(p));
-  s.push_back(ParamSpec::real("WeightMutationProbability", 0.8, 0.0, 1.0,
-                              "a genome's weights are mutated (NEAT paper 80%)"));
+  s.push_back(
+      ParamSpec::real("WeightMutationProbability", 0.8, 0.0, 1.0, "a genome's weights are mutated (NEAT paper 80%)"));
   s.push_back(ParamSpec::real("WeightPerturbProbability", 0.9, 0.0, 1.0,
                               "per weight: perturbed, else replaced (NEAT paper 90% / 10%)"));
   s.push_back(ParamSpec::real("MutationPower", 2.5, 0.0, 1e6,
@@ -60,8 +64,9 @@ std::vector<ParamSpec> NeatConfig::specs() {
   s.push_back(ParamSpec::integer("AddLinkTries", 20, 1, 1000000, "random draws before add-connection gives up"));
   s.push_back(ParamSpec::real("AverageWeightsProbability", 0.4, 0.0, 1.0,
                               "a crossover averages matching weights, else picks each at random (Stanley's NEAT 0.4)"));
-  s.push_back(ParamSpec::real("ReenableProbability", 0.25, 0.0, 1.0,
-                              "a gene disabled in either parent is enabled in the child (NEAT paper: disabled with 75%)"));
+  s.push_back(
+      ParamSpec::real("ReenableProbability", 0.25, 0.0, 1.0,
+                      "a gene disabled in either parent is enabled in the child (NEAT paper: disabled with 75%)"));
   s.push_back(ParamSpec::real("MateOnlyProbability", 0.2, 0.0, 1.0,
                               "a crossover child is not mutated (Stanley's NEAT mate_only_prob 0.2)"));
   s.push_back(ParamSpec::real("WeightScale", 1.0, 1e-9, 1e6,
@@ -99,52 +104,37 @@ NeatConfig NeatConfig::from(const ParamSet& params) {
 }
 
 Neat::Neat(Problem problem, CommonConfig common, NeatConfig config, std::uint64_t seed)
-    : AbstractEvolutionAlgorithm(problem, common, seed), config_(config) {}
+    : SpeciatedAlgorithm(problem, common, config.speciation(), seed), config_(config) {}
 
-void Neat::doInit() {
+void Neat::resetGenomeState() {
   const Problem& p = problem();
-  const int firstHidden = static_cast<int>(p.inputs + p.outputs);
-  record_ = InnovationRecord(firstHidden, static_cast<std::int64_t>(p.inputs * p.outputs) + 1);
-  progress_ = {};
-  species_.clear();
-  nextSpeciesId_ = 0;
-  generationCount_ = 0;
-  population_.clear();
-  for (std::size_t k = 0; k < common().populationSize; ++k)
-    population_.push_back(minimalNeatGenome(p, config_.initialWeightRange, rng()));
-  speciate(species_, std::vector<NeatGenome>{}, population_,
-           [this](const NeatGenome& a, const NeatGenome& b) { return distance(a, b); },
-           config_.compatibilityThreshold, nextSpeciesId_, generationCount_);
+  record_ =
+      InnovationRecord(static_cast<int>(p.inputs + p.outputs), static_cast<std::int64_t>(p.inputs * p.outputs) + 1);
 }
 
-std::vector<ann::RTNN> Neat::doAsk() {
-  std::vector<ann::RTNN> nets;
-  nets.reserve(population_.size());
-  for (const NeatGenome& g : population_) nets.push_back(decodeNeatGenome(g, problem(), common(), config_.weightScale));
-  return nets;
+NeatGenome Neat::initialGenome(annevo::Rng& rng) {
+  return minimalNeatGenome(problem(), config_.initialWeightRange, rng);
 }
 
-bool Neat::doTell(std::span<const double> fitness) {
-  annevo::Rng& r = rng();
-  // 1. Offspring per species, champions, parents.
-  const std::vector<OffspringPlan> plans = planReproduction(species_, fitness, common().populationSize,
-                                                            generationCount_, progress_, config_.reproduction, r);
-  // 2. Representatives from the evaluated generation.
-  std::vector<NeatGenome> reps = pickRepresentatives(species_, population_, r);
-  // 3. The offspring.
+ann::RTNN Neat::decode(const NeatGenome& genome) const {
+  return decodeNeatGenome(genome, problem(), common(), config_.weightScale);
+}
+
+double Neat::distance(const NeatGenome& a, const NeatGenome& b) const {
+  return neatDistance(a, b, config_.compatibility);
+}
+
+void Neat::mutate(NeatGenome& genome, annevo::Rng& rng) { mutateNeat(genome, record_, config_.mutation, rng); }
+
+NeatGenome Neat::cross(const NeatGenome& mother, double motherFitness, const NeatGenome& father, double fatherFitness,
+                       annevo::Rng& rng) {
+  return neatCrossover(mother, motherFitness, father, fatherFitness, config_.crossover, rng);
+}
+
+// Innovations are remembered for one generation (the NEAT paper) unless
+// InnovationMemory = run (thesis 4.3.2).
+void Neat::beforeBreeding() {
   if (!config_.runWideInnovations) record_.forgetMutations();
-  population_ = breed(
-      plans, population_, fitness, config_.mateOnlyProbability, r,
-      [this](NeatGenome& g, annevo::Rng& rg) { mutateNeat(g, record_, config_.mutation, rg); },
-      [this](const NeatGenome& mother, double fm, const NeatGenome& father, double ff, annevo::Rng& rg) {
-        return neatCrossover(mother, fm, father, ff, config_.crossover, rg);
-      });
-  ++generationCount_;
-  // 5. Speciation of the new generation.
-  speciate(species_, std::move(reps), population_,
-           [this](const NeatGenome& a, const NeatGenome& b) { return distance(a, b); },
-           config_.compatibilityThreshold, nextSpeciesId_, generationCount_);
-  return true;
 }
 
 AlgorithmInfo neatInfo() {

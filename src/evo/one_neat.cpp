@@ -71,8 +71,8 @@ std::vector<ParamSpec> OneNeatConfig::specs() {
                                  "chromosomes per genome (thesis 6.1.3; 3 was best in table 6.9)"));
   s.push_back(ParamSpec::real("MetaTau", 0.2, 0.0, 10.0, "learning rate tau of m <- m exp(tau N(0,1))"));
   for (ParamSpec& p : neatSelectionSpecs(0.4, 3.0)) s.push_back(std::move(p));
-  s.push_back(ParamSpec::real("WeightMutationProbability", 0.8, 0.0, 1.0,
-                              "a genome's weights are mutated (as NEAT's 80%)"));
+  s.push_back(
+      ParamSpec::real("WeightMutationProbability", 0.8, 0.0, 1.0, "a genome's weights are mutated (as NEAT's 80%)"));
   s.push_back(ParamSpec::real("WeightRate", 0.9, 0.001, 1.0,
                               "initial per-gene chance of a weight perturbation, per chromosome"));
   s.push_back(ParamSpec::real("WeightSigma", 1.0, 0.001, 1e6, "initial weight step size sigma, per chromosome"));
@@ -173,8 +173,8 @@ void metaMutateOneNeat(OneNeatGenome& genome, const OneNeatConfig& config, annev
   }
 }
 
-bool oneNeatAddNode(OneNeatGenome& genome, std::size_t chromosome, const Problem& problem,
-                    const OneNeatConfig& config, annevo::Rng& rng) {
+bool oneNeatAddNode(OneNeatGenome& genome, std::size_t chromosome, const Problem& problem, const OneNeatConfig& config,
+                    annevo::Rng& rng) {
   std::vector<LinkGene>& genes = genome.chromosomes[chromosome].genes;
   std::vector<std::size_t> enabled;
   for (std::size_t k = 0; k < genes.size(); ++k)
@@ -194,8 +194,8 @@ bool oneNeatAddNode(OneNeatGenome& genome, std::size_t chromosome, const Problem
   return true;
 }
 
-bool oneNeatAddLink(OneNeatGenome& genome, std::size_t chromosome, const Problem& problem,
-                    const OneNeatConfig& config, annevo::Rng& rng) {
+bool oneNeatAddLink(OneNeatGenome& genome, std::size_t chromosome, const Problem& problem, const OneNeatConfig& config,
+                    annevo::Rng& rng) {
   std::vector<int> sources, targets;
   for (int i = 0; i < static_cast<int>(problem.inputs); ++i) sources.push_back(i);
   for (int o = static_cast<int>(problem.inputs); o < ioCount(problem); ++o) targets.push_back(o);
@@ -341,45 +341,23 @@ ann::RTNN decodeOneNeatGenome(const OneNeatGenome& genome, const Problem& proble
 // --- the algorithm -------------------------------------------------------------------------------
 
 OneNeat::OneNeat(Problem problem, CommonConfig common, OneNeatConfig config, std::uint64_t seed)
-    : AbstractEvolutionAlgorithm(problem, common, seed), config_(config) {}
+    : SpeciatedAlgorithm(problem, common, config.speciation(), seed), config_(config) {}
 
-void OneNeat::doInit() {
-  progress_ = {};
-  species_.clear();
-  nextSpeciesId_ = 0;
-  generationCount_ = 0;
-  population_.clear();
-  for (std::size_t k = 0; k < common().populationSize; ++k)
-    population_.push_back(minimalOneNeatGenome(problem(), config_, rng()));
-  speciate(species_, std::vector<OneNeatGenome>{}, population_,
-           [this](const OneNeatGenome& a, const OneNeatGenome& b) { return distance(a, b); },
-           config_.compatibilityThreshold, nextSpeciesId_, generationCount_);
+OneNeatGenome OneNeat::initialGenome(annevo::Rng& rng) { return minimalOneNeatGenome(problem(), config_, rng); }
+
+ann::RTNN OneNeat::decode(const OneNeatGenome& genome) const {
+  return decodeOneNeatGenome(genome, problem(), common(), config_.weightScale);
 }
 
-std::vector<ann::RTNN> OneNeat::doAsk() {
-  std::vector<ann::RTNN> nets;
-  nets.reserve(population_.size());
-  for (const OneNeatGenome& g : population_)
-    nets.push_back(decodeOneNeatGenome(g, problem(), common(), config_.weightScale));
-  return nets;
+double OneNeat::distance(const OneNeatGenome& a, const OneNeatGenome& b) const {
+  return oneNeatDistance(a, b, config_.compatibility);
 }
 
-bool OneNeat::doTell(std::span<const double> fitness) {
-  annevo::Rng& r = rng();
-  const std::vector<OffspringPlan> plans = planReproduction(species_, fitness, common().populationSize,
-                                                            generationCount_, progress_, config_.reproduction, r);
-  std::vector<OneNeatGenome> reps = pickRepresentatives(species_, population_, r);
-  population_ = breed(
-      plans, population_, fitness, config_.mateOnlyProbability, r,
-      [this](OneNeatGenome& g, annevo::Rng& rg) { mutateOneNeat(g, problem(), config_, rg); },
-      [this](const OneNeatGenome& mother, double fm, const OneNeatGenome& father, double ff, annevo::Rng& rg) {
-        return oneNeatCrossover(mother, fm, father, ff, problem(), config_, rg);
-      });
-  ++generationCount_;
-  speciate(species_, std::move(reps), population_,
-           [this](const OneNeatGenome& a, const OneNeatGenome& b) { return distance(a, b); },
-           config_.compatibilityThreshold, nextSpeciesId_, generationCount_);
-  return true;
+void OneNeat::mutate(OneNeatGenome& genome, annevo::Rng& rng) { mutateOneNeat(genome, problem(), config_, rng); }
+
+OneNeatGenome OneNeat::cross(const OneNeatGenome& mother, double motherFitness, const OneNeatGenome& father,
+                             double fatherFitness, annevo::Rng& rng) {
+  return oneNeatCrossover(mother, motherFitness, father, fatherFitness, problem(), config_, rng);
 }
 
 AlgorithmInfo oneNeatInfo() {
