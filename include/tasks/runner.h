@@ -35,23 +35,23 @@ namespace tasks {
 
 struct RunConfig {
   std::string algorithm = "random-search";
-  evo::ParamMap params;                  // algorithm parameters (defaults filled by the factory)
-  std::size_t runs = 30;                 // thesis chapter 6: every experiment repeated 30 times
-  std::uint64_t seed = 1;                // base seed; run r uses deriveSeed(seed, {r})
-  std::uint64_t maxEvaluations = 200000; // per-run cap
-  unsigned threads = 0;                  // 0: all cores
-  bool computeGeneralization = false;    // score solved runs' winners with Task::generalization
+  evo::ParamMap params;                   // algorithm parameters (defaults filled by the factory)
+  std::size_t runs = 30;                  // thesis chapter 6: every experiment repeated 30 times
+  std::uint64_t seed = 1;                 // base seed; run r uses deriveSeed(seed, {r})
+  std::uint64_t maxEvaluations = 200000;  // per-run cap
+  unsigned threads = 0;                   // 0: all cores
+  bool computeGeneralization = false;     // score solved runs' winners with Task::generalization
 };
 
 struct RunResult {
   std::size_t run = 0;
-  std::uint64_t seed = 0;         // the derived seed the algorithm got
+  std::uint64_t seed = 0;  // the derived seed the algorithm got
   bool solved = false;
-  std::uint64_t evaluations = 0;  // networks evaluated up to and including the winner (or the cap)
-  std::size_t generations = 0;    // generations completed before the run ended
-  double bestFitness = 0.0;       // best fitness among the counted networks
-  std::optional<ann::RTNN> winner;     // the solving network (solved runs only)
-  std::optional<int> generalization;   // Task::generalization(winner), when asked and available
+  std::uint64_t evaluations = 0;      // networks evaluated up to and including the winner (or the cap)
+  std::size_t generations = 0;        // generations completed before the run ended
+  double bestFitness = 0.0;           // best fitness among the counted networks
+  std::optional<ann::RTNN> winner;    // the solving network (solved runs only)
+  std::optional<int> generalization;  // Task::generalization(winner), when asked and available
 };
 
 // Statistics over the runs; evaluation statistics are over solved runs only.
@@ -93,9 +93,16 @@ std::vector<RunResult> runBenchmark(const Task& task, const RunConfig& config, c
 // (serialised, from a worker thread) once all runs of job j have finished,
 // with job j's results; `progress` after every batch and run with the totals
 // over all jobs.
+//
+// `known[r]`, when set, is run r's result from an earlier identical run (say,
+// an experiment file run before with fewer runs): run r is not run again and
+// its result is copied. Since a run depends only on its settings and seed,
+// the results are those of running it. A job whose runs are all known is
+// reported done before any run starts; `progress` counts only the runs done.
 struct BenchmarkJob {
   const Task* task = nullptr;
   RunConfig config;
+  std::vector<std::optional<RunResult>> known;  // by run index; may be shorter than config.runs
 };
 std::vector<std::vector<RunResult>> runBenchmarks(
     const std::vector<BenchmarkJob>& jobs, unsigned threads, const ProgressCallback& progress = {},

@@ -6,6 +6,8 @@
 #include <condition_variable>
 #include <exception>
 #include <mutex>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 #include "annevo/error.h"
@@ -183,7 +185,7 @@ RunResult runOnce(const Task& task, const std::string& algorithm, const evo::Par
 }
 
 std::vector<RunResult> runBenchmark(const Task& task, const RunConfig& config, const ProgressCallback& progress) {
-  auto all = runBenchmarks({BenchmarkJob{&task, config}}, config.threads, progress);
+  auto all = runBenchmarks({BenchmarkJob{&task, config, {}}}, config.threads, progress);
   return std::move(all.front());
 }
 
@@ -207,8 +209,23 @@ std::vector<std::vector<RunResult>> runBenchmarks(
     info.make(jobs[j].task->problem(), params, annevo::deriveSeed(config.seed, {0}));
     prepared.push_back({&info, std::move(params)});
     results[j].resize(config.runs);
-    for (std::size_t r = 0; r < config.runs; ++r) pairs.emplace_back(j, r);
+    for (std::size_t r = 0; r < config.runs; ++r) {
+      if (r < jobs[j].known.size() && jobs[j].known[r]) {
+        if (jobs[j].known[r]->seed != annevo::deriveSeed(config.seed, {r}))
+          throw std::invalid_argument("runBenchmarks: known result of run " + std::to_string(r) +
+                                      " has another seed than the run");
+        results[j][r] = *jobs[j].known[r];
+        results[j][r].run = r;
+      } else {
+        pairs.emplace_back(j, r);
+      }
+    }
   }
+  std::vector<std::size_t> remaining(jobs.size(), 0);
+  for (const auto& [j, r] : pairs) ++remaining[j];
+  if (jobDone)
+    for (std::size_t j = 0; j < jobs.size(); ++j)
+      if (remaining[j] == 0) jobDone(j, results[j]);
   if (pairs.empty()) return results;
 
   // Threads: `outer` workers take whole runs; each evaluates its batches on
@@ -220,8 +237,6 @@ std::vector<std::vector<RunResult>> runBenchmarks(
   std::mutex progressMutex;  // guards state, remaining and the callbacks
   Progress state;
   state.runs = pairs.size();
-  std::vector<std::size_t> remaining;
-  for (const BenchmarkJob& job : jobs) remaining.push_back(job.config.runs);
   auto report = [&](std::uint64_t evaluations, std::optional<std::size_t> finishedJob) {
     std::lock_guard lock(progressMutex);
     state.evaluations += evaluations;

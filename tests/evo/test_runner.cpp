@@ -24,9 +24,7 @@ class FirstWeightTask final : public tasks::Task {
     const double w = net.links().empty() ? -1.0 : net.links()[0].weight;
     return {w, w > threshold_, 1};
   }
-  std::optional<int> generalization(const ann::RTNN& net) const override {
-    return static_cast<int>(net.linkcount());
-  }
+  std::optional<int> generalization(const ann::RTNN& net) const override { return static_cast<int>(net.linkcount()); }
 
  private:
   double threshold_;
@@ -35,8 +33,8 @@ class FirstWeightTask final : public tasks::Task {
 // The index (from 1) of the first network of a random-search run with
 // `seed` whose first weight passes `threshold`: the evaluations to solve.
 std::uint64_t firstSolver(std::uint64_t seed, double threshold) {
-  auto alg = evo::EvolutionAlgorithmFactory::getEvolutionAlgorithm("random-search", {{"PopulationSize", "1"}, {"WeightRange", "1"}},
-                                                                   FirstWeightTask(threshold).problem(), seed);
+  auto alg = evo::EvolutionAlgorithmFactory::getEvolutionAlgorithm(
+      "random-search", {{"PopulationSize", "1"}, {"WeightRange", "1"}}, FirstWeightTask(threshold).problem(), seed);
   for (std::uint64_t k = 1;; ++k) {
     const ann::RTNN& net = alg->nextRtnn(0.0);
     if (net.links()[0].weight > threshold) return k;
@@ -121,7 +119,7 @@ TEST(Runner, JobsInOnePoolGiveEachJobsOwnResults) {
   const FirstWeightTask easy(0.8), hard(0.97);
   tasks::RunConfig a = config(3, 1), b = config(5, 1, "3"), c = config(2, 1);
   c.seed = 7;
-  const std::vector<tasks::BenchmarkJob> jobs{{&easy, a}, {&hard, b}, {&easy, c}};
+  const std::vector<tasks::BenchmarkJob> jobs{{&easy, a, {}}, {&hard, b, {}}, {&easy, c, {}}};
   for (unsigned threads : {1u, 2u, 5u}) {
     std::vector<int> reported(jobs.size(), 0);
     std::mutex m;
@@ -146,6 +144,43 @@ TEST(Runner, JobsInOnePoolGiveEachJobsOwnResults) {
     }
   }
   EXPECT_TRUE(tasks::runBenchmarks({}, 2).empty());
+}
+
+// Known results (an earlier, shorter run of the same setting) are copied and
+// not run again: the rest are run, and the whole equals a run from scratch.
+// A job whose runs are all known is reported done without running anything.
+TEST(Runner, KnownRunsAreCopiedAndTheRestRun) {
+  const FirstWeightTask task(0.9);
+  const tasks::RunConfig shorter = config(3, 1), longer = config(6, 1);
+  const std::vector<tasks::RunResult> first = tasks::runBenchmark(task, shorter);
+  const std::vector<tasks::RunResult> scratch = tasks::runBenchmark(task, longer);
+
+  tasks::BenchmarkJob resumed{&task, longer, {}};
+  for (const tasks::RunResult& r : first) resumed.known.push_back(r);
+  resumed.known[1]->bestFitness = 42.0;  // a marker: copied, so run 1 is not run again
+  tasks::BenchmarkJob complete{&task, shorter, resumed.known};
+  std::vector<int> reported(2, 0);
+  std::size_t runsCounted = 0;
+  const auto all = tasks::runBenchmarks(
+      {resumed, complete}, 2, [&](const tasks::Progress& p) { runsCounted = p.runs; },
+      [&](std::size_t j, const std::vector<tasks::RunResult>&) { ++reported[j]; });
+  EXPECT_EQ(reported, (std::vector<int>{1, 1}));
+  EXPECT_EQ(runsCounted, 3u);  // only runs 3-5 of the first job were run
+  ASSERT_EQ(all[0].size(), 6u);
+  EXPECT_EQ(all[0][1].bestFitness, 42.0);
+  for (std::size_t r = 0; r < 6; ++r) {
+    EXPECT_EQ(all[0][r].run, r);
+    EXPECT_EQ(all[0][r].seed, scratch[r].seed);
+    EXPECT_EQ(all[0][r].evaluations, scratch[r].evaluations) << "run " << r;
+    if (r != 1) {
+      EXPECT_EQ(all[0][r].bestFitness, scratch[r].bestFitness) << "run " << r;
+    }
+  }
+  EXPECT_EQ(all[1][1].bestFitness, 42.0);
+
+  // A result with another run's seed is a programming error.
+  tasks::BenchmarkJob wrong{&task, longer, {first[1]}};
+  EXPECT_THROW(tasks::runBenchmarks({wrong}, 1), std::invalid_argument);
 }
 
 TEST(Runner, OneRunEvaluatingItsBatchesInParallelGivesTheSerialResult) {

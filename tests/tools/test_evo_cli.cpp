@@ -6,10 +6,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "ann/nn_io.h"
 
@@ -52,7 +51,8 @@ fs::path scratch(const std::string& name) {
 
 TEST(EvoCli, RandomSearchSolvesSinglePoleWithVelocitiesInEveryRun) {
   const fs::path dir = scratch("spv");
-  const Result r = annevo("benchmark --task spv --algorithm random-search --runs 10 --json " + (dir / "out.json").string());
+  const Result r =
+      annevo("benchmark --task spv --algorithm random-search --runs 10 --json " + (dir / "out.json").string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("solved 10/10"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("min "), std::string::npos) << r.output;
@@ -66,7 +66,7 @@ TEST(EvoCli, RandomSearchSolvesSinglePoleWithVelocitiesInEveryRun) {
   std::uint64_t lo = ~0ull, hi = 0;
   for (const json& run : j["runs"]) {
     EXPECT_TRUE(run["solved"].get<bool>());
-    EXPECT_EQ(run["best_fitness"], 100000.0);  // held 100,000 steps
+    EXPECT_EQ(run["best_fitness"], 100000.0);      // held 100,000 steps
     EXPECT_TRUE(run["generalization"].is_null());  // "steps" fitness: not scored
     lo = std::min(lo, run["evaluations"].get<std::uint64_t>());
     hi = std::max(hi, run["evaluations"].get<std::uint64_t>());
@@ -101,7 +101,8 @@ TEST(EvoCli, ResultsAreTheSameOnOneAndOnTwoThreads) {
   // And a single long run evaluating its batches on two threads.
   for (const char* t : {"1", "2"}) {
     ASSERT_EQ(annevo(std::string("benchmark --task dpv --algorithm random-search --runs 1 --max-evaluations 3000 "
-                                 "--threads ") + t + " --json " + (dir / (std::string("single") + t + ".json")).string())
+                                 "--threads ") +
+                     t + " --json " + (dir / (std::string("single") + t + ".json")).string())
                   .exitCode,
               0);
   }
@@ -302,6 +303,59 @@ TEST(EvoCli, ExperimentPrintsOneLinePerRowBesideTheReference) {
   const Result one = annevo("experiment " + (dir / "exp.json").string() + " --runs 1");
   ASSERT_EQ(one.exitCode, 0) << one.output;
   EXPECT_NE(one.output.find("1/1"), std::string::npos) << one.output;
+}
+
+// --reuse copies the runs an earlier --json output already did: going from 2
+// to 5 runs per row runs only 3 more, and the result is that of 5 runs from
+// scratch. Only rows with equal settings are reused; a solved run is reused
+// under another cap too, since it stops at the same network.
+TEST(EvoCli, ExperimentReuseCopiesEarlierRunsAndGivesTheSameTable) {
+  const fs::path dir = scratch("reuse");
+  std::ofstream(dir / "exp.json") << kExperiment;
+  const std::string exp = (dir / "exp.json").string();
+  ASSERT_EQ(annevo("experiment " + exp + " --runs 2 --json " + (dir / "two.json").string()).exitCode, 0);
+  const Result scratchRun = annevo("experiment " + exp + " --runs 5 --json " + (dir / "five.json").string() +
+                                   " --markdown " + (dir / "five.md").string());
+  ASSERT_EQ(scratchRun.exitCode, 0) << scratchRun.output;
+  const Result resumed = annevo("experiment " + exp + " --runs 5 --reuse " + (dir / "two.json").string() + " --json " +
+                                (dir / "resumed.json").string() + " --markdown " + (dir / "resumed.md").string());
+  ASSERT_EQ(resumed.exitCode, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("--reuse: 4 of 10 runs copied from"), std::string::npos) << resumed.output;
+  const json five = json::parse(readFile(dir / "five.json")), again = json::parse(readFile(dir / "resumed.json"));
+  EXPECT_EQ(again["complete"], true);
+  ASSERT_EQ(again["rows"].size(), 2u);
+  for (std::size_t r = 0; r < 2; ++r) {
+    EXPECT_EQ(again["rows"][r]["runs"], five["rows"][r]["runs"]) << "row " << r;
+    EXPECT_EQ(again["rows"][r]["summary"], five["rows"][r]["summary"]) << "row " << r;
+    EXPECT_EQ(again["rows"][r]["reused_runs"], 2);
+  }
+  EXPECT_NE(readFile(dir / "resumed.md").find("4 of the 10 runs were copied from `two.json`"), std::string::npos);
+
+  // Another cap: the solved runs are still copied. Another parameter: nothing is.
+  auto variant = [&](const std::string& name, const std::string& from, const std::string& to, int runs) {
+    std::string text = kExperiment;
+    text.replace(text.find(from), from.size(), to);
+    std::ofstream(dir / name) << text;
+    return annevo("experiment " + (dir / name).string() + " --runs " + std::to_string(runs) + " --reuse " +
+                  (dir / "five.json").string());
+  };
+  const Result other = variant("capped.json", "5000", "6000", 3);
+  ASSERT_EQ(other.exitCode, 0) << other.output;
+  EXPECT_NE(other.output.find("--reuse: 6 of 6 runs copied"), std::string::npos) << other.output;
+  const Result none = variant("changed.json", "\"PopulationSize\": \"20\"", "\"PopulationSize\": \"21\"", 1);
+  ASSERT_EQ(none.exitCode, 0) << none.output;
+  EXPECT_NE(none.output.find("--reuse: 0 of 2 runs copied"), std::string::npos) << none.output;
+
+  // A file that is not an experiment's output is rejected, naming it.
+  std::ofstream(dir / "bad.json") << "{\"rows\": [{\"setting\": {}, \"runs\": []}]}";
+  const Result bad = annevo("experiment " + exp + " --reuse " + (dir / "bad.json").string());
+  EXPECT_NE(bad.exitCode, 0);
+  EXPECT_NE(bad.output.find("bad.json"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("max_evaluations"), std::string::npos) << bad.output;
+  std::ofstream(dir / "broken.json") << "{\n  \"rows\": [\n";
+  const Result broken = annevo("experiment " + exp + " --reuse " + (dir / "broken.json").string());
+  EXPECT_NE(broken.exitCode, 0);
+  EXPECT_NE(broken.output.find("broken.json"), std::string::npos) << broken.output;
 }
 
 TEST(EvoCli, ExperimentCheckValidatesWithoutRunning) {

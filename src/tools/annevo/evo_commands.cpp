@@ -19,13 +19,12 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "ann/nn_io.h"
 #include "annevo/error.h"
@@ -44,10 +43,14 @@ using nlohmann::json;
 
 std::string typeName(const evo::ParamSpec& p) {
   switch (p.type) {
-    case evo::ParamType::Int: return "int";
-    case evo::ParamType::Double: return "real";
-    case evo::ParamType::Bool: return "bool";
-    case evo::ParamType::Choice: return "choice";
+    case evo::ParamType::Int:
+      return "int";
+    case evo::ParamType::Double:
+      return "real";
+    case evo::ParamType::Bool:
+      return "bool";
+    case evo::ParamType::Choice:
+      return "choice";
   }
   return "?";
 }
@@ -87,6 +90,15 @@ std::string optionalNumber(const std::optional<double>& v, bool round = false) {
 }
 
 void writeText(const std::string& path, const std::string& text) { ann::writeFileAtomically(path, text); }
+
+// The whole of `path`; a UserError with `cannotOpen` if it cannot be read.
+std::string readText(const std::string& path, const std::string& cannotOpen) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw annevo::UserError(cannotOpen, path);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
 
 // Fails before any run if `path` (an output file) cannot be written: its
 // directory must exist.
@@ -150,13 +162,13 @@ class ProgressLine {
 struct Setting {
   std::string task;
   std::string algorithm;
-  std::size_t runs = 30;                  // thesis chapter 6: 30 runs
+  std::size_t runs = 30;  // thesis chapter 6: 30 runs
   std::uint64_t seed = 1;
   std::uint64_t maxEvaluations = 200000;
   std::string fitness = "steps";
   double outputScale = 1.0;
-  std::optional<double> initialAngle;     // radians; task default when absent
-  std::optional<int> netSteps;            // RTNN timesteps per action; task default (1) when absent
+  std::optional<double> initialAngle;      // radians; task default when absent
+  std::optional<int> netSteps;             // RTNN timesteps per action; task default (1) when absent
   std::optional<std::string> inputTiming;  // "immediate" | "latched"; task default (immediate) when absent
   std::optional<int> minGeneralization;    // gruau fitness: starts a winner must hold; task default (200) when absent
   evo::ParamMap params;
@@ -280,7 +292,8 @@ void listAlgorithms(bool asJson) {
     for (const evo::AlgorithmInfo& a : all) {
       json params = json::array();
       for (const evo::ParamSpec& p : a.params) {
-        json jp = {{"name", p.name}, {"type", typeName(p)}, {"default", p.defaultValue}, {"description", p.description}};
+        json jp = {
+            {"name", p.name}, {"type", typeName(p)}, {"default", p.defaultValue}, {"description", p.description}};
         if (p.type == evo::ParamType::Choice) jp["choices"] = p.choices;
         if (p.type == evo::ParamType::Int || p.type == evo::ParamType::Double) {
           if (p.min > -1e299) jp["min"] = p.min;
@@ -414,11 +427,7 @@ class ExperimentReader {
   explicit ExperimentReader(std::string file) : file_(std::move(file)) {}
 
   Experiment read() {
-    std::ifstream in(file_, std::ios::binary);
-    if (!in) throw annevo::UserError("cannot open experiment file", file_);
-    std::stringstream buffer;
-    buffer << in.rdbuf();
-    const std::string text = buffer.str();
+    const std::string text = readText(file_, "cannot open experiment file");
     json doc;
     try {
       doc = json::parse(text, nullptr, true, /*ignore_comments=*/true);
@@ -518,7 +527,8 @@ class ExperimentReader {
     if (j.contains("max_evaluations")) s.maxEvaluations = count(j, "max_evaluations", where);
     if (j.contains("output_scale")) s.outputScale = real(j, "output_scale", where);
     if (j.contains("initial_angle")) s.initialAngle = real(j, "initial_angle", where);
-    if (j.contains("net_steps")) s.netSteps = static_cast<int>(std::min<std::uint64_t>(count(j, "net_steps", where), 1000));
+    if (j.contains("net_steps"))
+      s.netSteps = static_cast<int>(std::min<std::uint64_t>(count(j, "net_steps", where), 1000));
     if (j.contains("min_generalization"))
       s.minGeneralization = static_cast<int>(std::min<std::uint64_t>(count(j, "min_generalization", where), 100000));
     if (j.contains("input_timing")) {
@@ -568,12 +578,118 @@ std::optional<double> referenceValue(const Row& row, const char* key) {
   return row.reference[key].get<double>();
 }
 
+// --reuse: the runs of an earlier `annevo experiment --json` output. A row of
+// that file serves a row of this experiment when their settings (task,
+// algorithm, every parameter, seed, fitness, task options) are equal, apart
+// from the number of runs and the evaluation cap. A run is copied when it has
+// the seed of one of this row's runs and its result cannot depend on the cap:
+// same cap, or solved within this row's cap (it stops at the same network).
+class ReusedRuns {
+ public:
+  ReusedRuns() = default;
+  explicit ReusedRuns(std::string file) : file_(std::move(file)) {
+    const std::string text = readText(file_, "--reuse: cannot open file");
+    json doc;
+    try {
+      doc = json::parse(text);
+    } catch (const json::parse_error& e) {
+      throw annevo::UserError("--reuse: invalid JSON (expected the --json output of annevo experiment)", file_,
+                              lineOf(text, e.byte > 0 ? e.byte - 1 : 0));
+    }
+    if (!doc.is_object() || !doc.contains("rows") || !doc["rows"].is_array())
+      fail("", "expected the --json output of annevo experiment (an object with \"rows\")");
+    for (std::size_t i = 0; i < doc["rows"].size(); ++i) rows_.push_back(readRow(doc["rows"][i], i));
+  }
+
+  bool active() const { return !file_.empty(); }
+  const std::string& file() const { return file_; }
+
+  // Run r's earlier result where one can be copied (see above), by run index.
+  std::vector<std::optional<tasks::RunResult>> knownRuns(const json& setting, std::size_t runs, std::uint64_t seed,
+                                                         std::uint64_t maxEvaluations) const {
+    std::vector<std::optional<tasks::RunResult>> known(runs);
+    const json key = withoutRunsAndCap(setting);
+    for (const PreviousRow& row : rows_) {
+      if (row.key != key) continue;
+      for (std::size_t r = 0; r < runs; ++r) {
+        const std::uint64_t runSeed = annevo::deriveSeed(seed, {r});
+        for (const tasks::RunResult& old : row.runs)
+          if (old.seed == runSeed &&
+              (row.maxEvaluations == maxEvaluations || (old.solved && old.evaluations <= maxEvaluations))) {
+            known[r] = old;
+            break;
+          }
+      }
+      break;  // the first matching row
+    }
+    return known;
+  }
+
+ private:
+  struct PreviousRow {
+    json key;
+    std::uint64_t maxEvaluations = 0;
+    std::vector<tasks::RunResult> runs;
+  };
+
+  static json withoutRunsAndCap(json setting) {
+    setting.erase("runs");
+    setting.erase("max_evaluations");
+    return setting;
+  }
+
+  [[noreturn]] void fail(const std::string& where, const std::string& message) const {
+    throw annevo::UserError("--reuse: " + (where.empty() ? message : where + ": " + message), file_);
+  }
+
+  std::uint64_t unsignedAt(const json& j, const char* key, const std::string& where) const {
+    if (!j.contains(key) || !j[key].is_number_unsigned())
+      fail(where, std::string("expected \"") + key + "\" (a non-negative integer)");
+    return j[key].get<std::uint64_t>();
+  }
+
+  PreviousRow readRow(const json& jr, std::size_t i) const {
+    const std::string where = "rows[" + std::to_string(i) + "]";
+    if (!jr.is_object() || !jr.contains("setting") || !jr["setting"].is_object() || !jr.contains("runs") ||
+        !jr["runs"].is_array())
+      fail(where, "expected an object with \"setting\" and \"runs\"");
+    PreviousRow row;
+    row.key = withoutRunsAndCap(jr["setting"]);
+    row.maxEvaluations = unsignedAt(jr["setting"], "max_evaluations", where + ".setting");
+    for (std::size_t k = 0; k < jr["runs"].size(); ++k) {
+      const json& jrun = jr["runs"][k];
+      const std::string at = where + ".runs[" + std::to_string(k) + "]";
+      if (!jrun.is_object()) fail(at, "expected an object");
+      tasks::RunResult r;
+      r.seed = unsignedAt(jrun, "seed", at);
+      r.evaluations = unsignedAt(jrun, "evaluations", at);
+      r.generations = static_cast<std::size_t>(unsignedAt(jrun, "generations", at));
+      if (!jrun.contains("solved") || !jrun["solved"].is_boolean()) fail(at, "expected \"solved\" (true or false)");
+      r.solved = jrun["solved"].get<bool>();
+      if (!jrun.contains("best_fitness") || !jrun["best_fitness"].is_number())
+        fail(at, "expected \"best_fitness\" (a number)");
+      r.bestFitness = jrun["best_fitness"].get<double>();
+      if (jrun.contains("generalization") && !jrun["generalization"].is_null()) {
+        if (!jrun["generalization"].is_number_integer()) fail(at, "expected \"generalization\" (an integer or null)");
+        r.generalization = jrun["generalization"].get<int>();
+      }
+      if (r.evaluations > row.maxEvaluations) fail(at, "more evaluations than the row's max_evaluations");
+      row.runs.push_back(r);
+    }
+    return row;
+  }
+
+  std::string file_;
+  std::vector<PreviousRow> rows_;
+};
+
 struct ExperimentOptions {
   std::string file;
-  std::size_t runs = 0;   // 0: as the file says
+  std::size_t runs = 0;  // 0: as the file says
   unsigned threads = 0;
   std::string jsonOut;
   std::string markdownOut;
+  std::string reuseFile;   // --reuse: an earlier --json output whose matching runs are copied
   bool checkOnly = false;  // --check: validate the file, run nothing
 };
 
@@ -581,6 +697,7 @@ void experiment(const ExperimentOptions& o) {
   Experiment ex = ExperimentReader(o.file).read();
   checkOutputPath(o.jsonOut, "--json");
   checkOutputPath(o.markdownOut, "--markdown");
+  const ReusedRuns reused = o.reuseFile.empty() ? ReusedRuns() : ReusedRuns(o.reuseFile);
 
   // Check every row before running any.
   std::vector<std::unique_ptr<tasks::Task>> taskOf;
@@ -607,8 +724,8 @@ void experiment(const ExperimentOptions& o) {
   // Table layout: the row's columns, ours, the thesis's, the ratio of means.
   std::vector<std::string> header = ex.columns;
   const std::size_t ours = header.size();
-  for (const char* h : {"solved", "min", "max", "mean", "median", "ref min", "ref max", "ref mean", "ref median",
-                        "mean/ref"})
+  for (const char* h :
+       {"solved", "min", "max", "mean", "median", "ref min", "ref max", "ref mean", "ref median", "mean/ref"})
     header.push_back(h);
   std::vector<std::size_t> width;
   for (const std::string& h : header) width.push_back(std::max<std::size_t>(h.size(), 7));
@@ -627,17 +744,61 @@ void experiment(const ExperimentOptions& o) {
   // while a row's last run finishes; a row is printed as soon as it and every
   // row above it are done.
   std::vector<tasks::BenchmarkJob> jobs;
-  for (std::size_t r = 0; r < ex.rows.size(); ++r) jobs.push_back({taskOf[r].get(), runConfig(ex.rows[r].setting)});
-  ProgressLine progress("");
-  std::vector<std::vector<std::string>> table(ex.rows.size());
-  std::vector<char> done(ex.rows.size(), 0);
-  std::size_t printed = 0;
+  std::vector<std::size_t> reusedOf(ex.rows.size(), 0);
+  std::size_t reusedTotal = 0, runsTotal = 0;
+  for (std::size_t r = 0; r < ex.rows.size(); ++r) {
+    const Setting& s = ex.rows[r].setting;
+    tasks::BenchmarkJob job{taskOf[r].get(), runConfig(s), {}};
+    if (reused.active()) {
+      job.known = reused.knownRuns(settingJson(s, paramsOf[r]), s.runs, s.seed, s.maxEvaluations);
+      for (const auto& k : job.known) reusedOf[r] += k ? 1 : 0;
+    }
+    reusedTotal += reusedOf[r];
+    runsTotal += s.runs;
+    jobs.push_back(std::move(job));
+  }
+  if (reused.active()) {
+    std::cout << "--reuse: " << reusedTotal << " of " << runsTotal << " runs copied from " << reused.file() << "\n";
+    std::cout.flush();
+  }
+
+  // The JSON of one finished row; with --json, the rows finished so far are
+  // written after every row (the file says "complete": false until the end),
+  // so an interrupted experiment can be continued with --reuse.
   auto ratioOf = [&](std::size_t r, const tasks::Summary& sum) {
     const std::optional<double> refMean = referenceValue(ex.rows[r], "mean");
     std::optional<double> ratio;
     if (refMean && *refMean > 0 && sum.meanEvaluations) ratio = *sum.meanEvaluations / *refMean;
     return ratio;
   };
+  auto rowJson = [&](std::size_t r, const std::vector<tasks::RunResult>& results) {
+    const Row& row = ex.rows[r];
+    const tasks::Summary sum = tasks::summarize(results);
+    json cols = json::object();
+    for (const std::string& c : ex.columns) cols[c] = columnValue(row, c, paramsOf[r]);
+    json j = {{"columns", cols},
+              {"setting", settingJson(row.setting, paramsOf[r])},
+              {"summary", summaryJson(sum)},
+              {"reference", row.reference},
+              {"mean_ratio", orNull(ratioOf(r, sum))},
+              {"runs", runsJson(results)}};
+    if (reused.active()) j["reused_runs"] = reusedOf[r];
+    return j;
+  };
+  auto experimentJson = [&](const std::vector<std::optional<json>>& rows, bool complete) {
+    json all = json::array();
+    for (const std::optional<json>& r : rows)
+      if (r) all.push_back(*r);
+    json j = {{"file", o.file},        {"title", ex.title}, {"source", ex.source},
+              {"columns", ex.columns}, {"rows", all},       {"complete", complete}};
+    if (reused.active()) j["reused_from"] = reused.file();
+    return j;
+  };
+  std::vector<std::optional<json>> rowsDone(ex.rows.size());
+  ProgressLine progress("");
+  std::vector<std::vector<std::string>> table(ex.rows.size());
+  std::vector<char> done(ex.rows.size(), 0);
+  std::size_t printed = 0;
   auto rowDone = [&](std::size_t r, const std::vector<tasks::RunResult>& results) {
     const Row& row = ex.rows[r];
     const tasks::Summary sum = tasks::summarize(results);
@@ -658,6 +819,8 @@ void experiment(const ExperimentOptions& o) {
     cells.push_back(ratioText);
     table[r] = std::move(cells);
     done[r] = 1;
+    rowsDone[r] = rowJson(r, results);
+    if (!o.jsonOut.empty()) writeText(o.jsonOut, experimentJson(rowsDone, false).dump(2) + "\n");
     if (printed < ex.rows.size() && done[printed]) progress.clear();
     for (; printed < ex.rows.size() && done[printed]; ++printed) printLine(table[printed]);
     std::cout.flush();
@@ -665,31 +828,21 @@ void experiment(const ExperimentOptions& o) {
   const std::vector<std::vector<tasks::RunResult>> resultsOf =
       tasks::runBenchmarks(jobs, o.threads, progress.callback(), rowDone);
 
-  json rowsJson = json::array();
-  for (std::size_t r = 0; r < ex.rows.size(); ++r) {
-    const Row& row = ex.rows[r];
-    const tasks::Summary sum = tasks::summarize(resultsOf[r]);
-    json cols = json::object();
-    for (const std::string& c : ex.columns) cols[c] = columnValue(row, c, paramsOf[r]);
-    rowsJson.push_back({{"columns", cols},
-                        {"setting", settingJson(row.setting, paramsOf[r])},
-                        {"summary", summaryJson(sum)},
-                        {"reference", row.reference},
-                        {"mean_ratio", orNull(ratioOf(r, sum))},
-                        {"runs", runsJson(resultsOf[r])}});
-  }
-
   if (!o.jsonOut.empty()) {
-    json j = {{"file", o.file}, {"title", ex.title}, {"source", ex.source}, {"columns", ex.columns},
-              {"rows", rowsJson}};
-    writeText(o.jsonOut, j.dump(2) + "\n");
+    std::vector<std::optional<json>> rows;
+    for (std::size_t r = 0; r < ex.rows.size(); ++r) rows.push_back(rowJson(r, resultsOf[r]));
+    writeText(o.jsonOut, experimentJson(rows, true).dump(2) + "\n");
   }
   if (!o.markdownOut.empty()) {
     std::ostringstream md;
     if (!ex.title.empty()) md << "## " << ex.title << "\n\n";
     if (!ex.source.empty()) md << "Source: " << ex.source << (ex.source.back() == '.' ? " " : ". ");
     md << "Experiment file: `" << std::filesystem::path(o.file).filename().string()
-       << "`. Evaluations to solve over solved runs; \"ref\" columns are the thesis's numbers.\n\n";
+       << "`. Evaluations to solve over solved runs; \"ref\" columns are the thesis's numbers.";
+    if (reused.active())
+      md << " " << reusedTotal << " of the " << runsTotal << " runs were copied from `"
+         << std::filesystem::path(reused.file()).filename().string() << "` (`--reuse`).";
+    md << "\n\n";
     md << "|";
     for (const std::string& h : header) md << " " << h << " |";
     md << "\n|";
@@ -764,6 +917,9 @@ void registerEvoCommands(CLI::App& app) {
         ->capture_default_str();
     sub->add_option("--json", o->jsonOut, "Write every row's runs and summary as JSON to this file");
     sub->add_option("--markdown", o->markdownOut, "Write the table as Markdown to this file");
+    sub->add_option("--reuse", o->reuseFile,
+                    "Copy the runs an earlier --json output of this experiment already did (same settings and "
+                    "seeds), e.g. to go from 10 to 30 runs or to continue an interrupted experiment");
     sub->add_flag("--check", o->checkOnly, "Only check the file (keys, types, tasks, algorithms, parameters)");
     sub->callback([o] { experiment(*o); });
   }
