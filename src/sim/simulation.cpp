@@ -52,7 +52,8 @@ class ScriptedController : public ControllerComponentBase {
         double t = 0, l = 0, r = 0;
         char colon = 0, comma = 0;
         std::istringstream es(entry);
-        if (!(es >> t >> colon >> l >> comma >> r) || colon != ':' || comma != ',') throw paramError("sequence", expected, text);
+        if (!(es >> t >> colon >> l >> comma >> r) || colon != ':' || comma != ',')
+          throw paramError("sequence", expected, text);
         std::string rest;
         if (es >> rest) throw paramError("sequence", expected, text);
         if (!steps_.empty() && t < steps_.back().time) throw paramError("sequence", expected, text);
@@ -80,7 +81,9 @@ class ScriptedController : public ControllerComponentBase {
   }
 
  private:
-  struct Step { double time, left, right; };
+  struct Step {
+    double time, left, right;
+  };
   double left_ = 0, right_ = 0, dockAfter_ = -1;
   std::vector<Step> steps_;
 };
@@ -226,8 +229,10 @@ struct Simulation::Impl : GameManager {
   }
   // Runs `op` now, or after the current message delivery.
   void later(std::function<void()> op) {
-    if (delivering) deferred.push_back(std::move(op));
-    else op();
+    if (delivering)
+      deferred.push_back(std::move(op));
+    else
+      op();
   }
   void applyDeferred() {
     while (!deferred.empty()) {
@@ -253,6 +258,11 @@ struct Simulation::Impl : GameManager {
     registeringLibrary = path;
     try {
       entry->StartPlugin(*this, params);
+    } catch (const annevo::UserError& e) {
+      registeringLibrary.clear();
+      // A plugin sees only its parameters: the host adds where they are.
+      if (e.file().empty()) throw annevo::UserError(e.message(), scenario.file, line);
+      throw;
     } catch (...) {
       registeringLibrary.clear();
       throw;
@@ -291,9 +301,9 @@ struct Simulation::Impl : GameManager {
     const std::string& file = scenario.file;
     Robot* robot = findRobot(spec.robotToControl);
     if (!robot)
-      throw annevo::UserError("controller '" + spec.name + "': robotToControl '" + spec.robotToControl +
-                                  "' is not a robot in the scene",
-                              file, spec.line);
+      throw annevo::UserError(
+          "controller '" + spec.name + "': robotToControl '" + spec.robotToControl + "' is not a robot in the scene",
+          file, spec.line);
     if (spec.name.empty()) throw annevo::UserError("a controller needs a name", file, spec.line);
     if (findComponent(spec.name))
       throw annevo::UserError("controller name '" + spec.name + "' is taken; expected a unique name", file, spec.line);
@@ -302,9 +312,8 @@ struct Simulation::Impl : GameManager {
       std::string lib = spec.libraryPath;
       if (lib.empty()) lib = resolvePluginPath(spec.type.substr(7), scenario.dir);
       if (lib.empty())
-        throw annevo::UserError("controller '" + spec.name + "': plugin library '" + spec.type.substr(7) +
-                                    "' not found",
-                                file, spec.line);
+        throw annevo::UserError(
+            "controller '" + spec.name + "': plugin library '" + spec.type.substr(7) + "' not found", file, spec.line);
       startLibrary(lib, {}, spec.line);
       if (className.empty()) {
         const auto& types = libraryTypes[lib];
@@ -324,9 +333,9 @@ struct Simulation::Impl : GameManager {
       if (className.empty())
         throw annevo::UserError("controller '" + spec.name + "': expected a type or a class name", file, spec.line);
     } else if (spec.type != "Scripted") {
-      throw annevo::UserError("controller '" + spec.name + "': unknown type '" + spec.type +
-                                  "'; expected Scripted or Plugin:PATH",
-                              file, spec.line);
+      throw annevo::UserError(
+          "controller '" + spec.name + "': unknown type '" + spec.type + "'; expected Scripted or Plugin:PATH", file,
+          spec.line);
     } else {
       className = "Scripted";
     }
@@ -340,8 +349,8 @@ struct Simulation::Impl : GameManager {
     }
     std::unique_ptr<ControllerComponentBase> c = f->second();
     if (!c)
-      throw annevo::UserError("controller '" + spec.name + "': the factory of '" + className + "' returned null",
-                              file, spec.line);
+      throw annevo::UserError("controller '" + spec.name + "': the factory of '" + className + "' returned null", file,
+                              spec.line);
     ControllerComponentBase::Binding b;
     b.gameManager = this;
     b.robot = robot;
@@ -512,7 +521,8 @@ std::vector<SensorRay> Simulation::sensorRays() const {
 
 void stepInParallel(const std::vector<Simulation*>& simulations, std::uint64_t ticks, int threads) {
   const std::size_t n = simulations.size();
-  const std::size_t t = std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(std::max(threads, 1)), n));
+  const std::size_t t =
+      std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(std::max(threads, 1)), n));
   if (t <= 1) {
     for (auto* s : simulations) s->run(ticks);
     return;

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <filesystem>
 
-#include "annevo/error.h"
 #include "ann/nn_io.h"
+#include "annevo/error.h"
 #include "controller_test_util.h"
 
 namespace fs = std::filesystem;
@@ -20,8 +20,7 @@ const std::string kPluginDir = fs::path(ANN_PLUGIN).parent_path().string();
 std::string scenario(const std::string& plugins, const std::string& controllerParams) {
   return "<Scenario><World timeStep=\"0.01\"/><Map width=\"0.6\" length=\"0.6\"/>"
          "<Robot type=\"epuck\" name=\"r0\"/>" +
-         plugins +
-         "<Controller name=\"c0\" type=\"Plugin:" + std::string(ANN_PLUGIN) +
+         plugins + "<Controller name=\"c0\" type=\"Plugin:" + std::string(ANN_PLUGIN) +
          "\" class=\"RobotController\" robotToControl=\"r0\">" + controllerParams + "</Controller></Scenario>";
 }
 
@@ -29,11 +28,11 @@ std::string scenario(const std::string& plugins, const std::string& controllerPa
 
 TEST(AnnPlugin, RegistersTheControllersAndTheFoodComponent) {
   const std::string out = ctest::freshDir("plugin");
-  auto s = ctest::simulate(scenario("<Plugin name=\"libann.so\" path=\"" + kPluginDir +
-                                        "\"><Param name=\"food\" value=\"4\"/></Plugin>",
-                                    "<Param name=\"ticksPerDriver\" value=\"50\"/>"
-                                    "<Param name=\"PopulationSize\" value=\"3\"/>"),
-                           out);
+  auto s = ctest::simulate(
+      scenario("<Plugin name=\"libann.so\" path=\"" + kPluginDir + "\"><Param name=\"food\" value=\"4\"/></Plugin>",
+               "<Param name=\"ticksPerDriver\" value=\"50\"/>"
+               "<Param name=\"PopulationSize\" value=\"3\"/>"),
+      out);
   auto& gm = s->gameManager();
   const auto types = gm.controllerTypes();
   EXPECT_NE(std::find(types.begin(), types.end(), "RobotController"), types.end());
@@ -53,6 +52,23 @@ TEST(AnnPlugin, WithoutFoodParamsThereIsNoFood) {
   EXPECT_EQ(s->gameManager().findComponent("GlobalFoodController"), nullptr);
   s->run(10);
   EXPECT_TRUE(s->gameManager().objects().empty());
+}
+
+// The plugin sees only its parameters; the host adds the scenario's file and
+// the <Plugin> element's line to what the plugin rejects.
+TEST(AnnPlugin, ABadPluginParameterNamesTheFileTheLineAndTheRange) {
+  const std::string xml = scenario(
+      "\n<Plugin name=\"libann.so\" path=\"" + kPluginDir + "\"><Param name=\"eatDistance\" value=\"-1\"/></Plugin>",
+      "");
+  try {
+    ctest::simulate(xml, ctest::freshDir("bad_plugin_param"));
+    FAIL() << "a negative eatDistance was accepted";
+  } catch (const annevo::UserError& e) {
+    EXPECT_EQ(e.file(), "inline.xml");
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_NE(std::string(e.what()).find("'eatDistance': expected a number in [0, 10], got '-1'"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(AnnPlugin, ExportsOnlyTheEntryPoint) {
@@ -112,8 +128,9 @@ TEST(AnnPlugin, TheAnnDriverTypeDrivesASavedNetwork) {
   const std::string xml =
       "<Scenario><World timeStep=\"0.01\"/><Map width=\"2\" length=\"2\"/>"
       "<Robot type=\"epuck\" name=\"r0\"/>"
-      "<Controller name=\"d0\" type=\"Plugin:" + std::string(ANN_PLUGIN) +
-      "\" class=\"AnnDriver\" robotToControl=\"r0\"><Param name=\"network\" value=\"" + dir + "/half.dot\"/></Controller>"
+      "<Controller name=\"d0\" type=\"Plugin:" +
+      std::string(ANN_PLUGIN) + "\" class=\"AnnDriver\" robotToControl=\"r0\"><Param name=\"network\" value=\"" + dir +
+      "/half.dot\"/></Controller>"
       "</Scenario>";
   auto s = ctest::simulate(xml, dir, 1, dir);
   s->run(200);
