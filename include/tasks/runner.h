@@ -108,7 +108,9 @@ std::vector<std::vector<RunResult>> runBenchmarks(
     const std::vector<BenchmarkJob>& jobs, unsigned threads, const ProgressCallback& progress = {},
     const std::function<void(std::size_t job, const std::vector<RunResult>&)>& jobDone = {});
 
-// The thread count `threads` stands for (0: all cores, at least 1).
+// The thread count `threads` stands for (0: all cores, at least 1); more than
+// kMaxThreads is a UserError (a typo, not a machine).
+inline constexpr unsigned kMaxThreads = 256;
 unsigned resolveThreads(unsigned threads);
 
 }  // namespace tasks

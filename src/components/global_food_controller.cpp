@@ -3,8 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
+#include "annevo/number_text.h"
 #include "controllers/ann_driver.h"
 #include "controllers/robot_controller.h"
 #include "sim/controller.h"
@@ -21,11 +21,8 @@ FoodConfig FoodConfig::fromParams(const sim::ParamMap& params, const std::string
     auto it = params.find(key);
     if (it == params.end()) return def;
     auto v = controllers::paramtext::number(it->second);
-    if (!v || *v < lo || *v > hi) {
-      char range[64];
-      std::snprintf(range, sizeof range, "a number in [%g, %g]", lo, hi);
-      throw bad(key, range, it->second);
-    }
+    if (!v || *v < lo || *v > hi)
+      throw bad(key, "a number in [" + annevo::numberText(lo) + ", " + annevo::numberText(hi) + "]", it->second);
     return *v;
   };
   const double n = number("food", c.count, 0, 1000);

@@ -2,10 +2,12 @@
 #include "evo/params.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <sstream>
+
+#include "annevo/number_text.h"
 
 namespace evo {
 
@@ -13,13 +15,7 @@ namespace {
 
 // Shortest text that reads back as exactly v (0.1 prints as "0.1", not
 // "0.10000000000000001"); whole numbers without exponent.
-std::string formatNumber(double v) {
-  if (v == std::floor(v) && std::abs(v) < 1e15) return std::to_string(static_cast<long long>(v));  // 100000, not 1e+05
-  char buf[64];
-  auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  if (ec != std::errc()) return std::to_string(v);
-  return std::string(buf, ptr);
-}
+std::string formatNumber(double v) { return annevo::numberText(v); }
 
 std::string lowered(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "annevo/error.h"
+#include "annevo/number_text.h"
 #include "sim/game_manager.h"
 
 #ifndef SWARMSIM_BUILTIN_PLUGIN_DIRS
@@ -65,8 +66,7 @@ class Parser {
   }
   std::string required(const XMLElement* e, const char* name) const {
     const char* v = e->Attribute(name);
-    if (!v || !*v)
-      throw error(e, "<" + std::string(e->Name()) + ">: missing attribute '" + name + "'");
+    if (!v || !*v) throw error(e, "<" + std::string(e->Name()) + ">: missing attribute '" + name + "'");
     return v;
   }
 
@@ -102,10 +102,10 @@ class Parser {
     if (!v) return fallback;
     const std::string t = v;
     static const std::pair<const char*, Color> named[] = {
-        {"red", {0.85, 0.1, 0.1}},      {"green", {0.1, 0.7, 0.1}},   {"blue", {0.1, 0.2, 0.85}},
-        {"yellow", {0.95, 0.85, 0.1}},  {"purple", {0.55, 0.1, 0.75}}, {"violet", {0.55, 0.1, 0.75}},
-        {"orange", {0.95, 0.5, 0.05}},  {"white", {1, 1, 1}},          {"black", {0, 0, 0}},
-        {"grey", {0.5, 0.5, 0.5}},      {"gray", {0.5, 0.5, 0.5}},    {"brown", {0.55, 0.35, 0.2}},
+        {"red", {0.85, 0.1, 0.1}},     {"green", {0.1, 0.7, 0.1}},    {"blue", {0.1, 0.2, 0.85}},
+        {"yellow", {0.95, 0.85, 0.1}}, {"purple", {0.55, 0.1, 0.75}}, {"violet", {0.55, 0.1, 0.75}},
+        {"orange", {0.95, 0.5, 0.05}}, {"white", {1, 1, 1}},          {"black", {0, 0, 0}},
+        {"grey", {0.5, 0.5, 0.5}},     {"gray", {0.5, 0.5, 0.5}},     {"brown", {0.55, 0.35, 0.2}},
         {"cyan", {0.1, 0.8, 0.85}}};
     for (const auto& [n, c] : named)
       if (t == n) return c;
@@ -175,11 +175,14 @@ class Parser {
     } else {
       checkAttributes(e, {"name", "x", "y", "z", "yaw", "radius", "height", "color", "mass", "solid"});
       o.radius = number(e, "radius", 0.03, 1e-4, 100);
-      if (shape == ObjectSpec::Shape::Cylinder) o.height = number(e, "height", 0.1, 1e-4, 100);
-      else if (e->Attribute("height")) throw error(e, "<Sphere>: unknown attribute 'height'; a sphere has a radius");
+      if (shape == ObjectSpec::Shape::Cylinder)
+        o.height = number(e, "height", 0.1, 1e-4, 100);
+      else if (e->Attribute("height"))
+        throw error(e, "<Sphere>: unknown attribute 'height'; a sphere has a radius");
     }
-    const double rest = shape == ObjectSpec::Shape::Box ? o.size.z / 2
-                        : shape == ObjectSpec::Shape::Cylinder ? o.height / 2 : o.radius;
+    const double rest = shape == ObjectSpec::Shape::Box        ? o.size.z / 2
+                        : shape == ObjectSpec::Shape::Cylinder ? o.height / 2
+                                                               : o.radius;
     o.position = {number(e, "x", 0, -1e4, 1e4), number(e, "y", 0, -1e4, 1e4), number(e, "z", rest, -1e4, 1e4)};
     o.yaw = number(e, "yaw", 0, -1e6, 1e6) * M_PI / 180.0;
     o.color = color(e, "color", o.color);
@@ -200,9 +203,12 @@ class Parser {
     m.wallColor = color(e, "wallColor", m.wallColor);
     for (const XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
       const std::string n = c->Name();
-      if (n == "Box") m.objects.push_back({object(c, ObjectSpec::Shape::Box), c->GetLineNum()});
-      else if (n == "Cylinder") m.objects.push_back({object(c, ObjectSpec::Shape::Cylinder), c->GetLineNum()});
-      else if (n == "Sphere") m.objects.push_back({object(c, ObjectSpec::Shape::Sphere), c->GetLineNum()});
+      if (n == "Box")
+        m.objects.push_back({object(c, ObjectSpec::Shape::Box), c->GetLineNum()});
+      else if (n == "Cylinder")
+        m.objects.push_back({object(c, ObjectSpec::Shape::Cylinder), c->GetLineNum()});
+      else if (n == "Sphere")
+        m.objects.push_back({object(c, ObjectSpec::Shape::Sphere), c->GetLineNum()});
       else if (n == "Patch") {
         checkAttributes(c, {"minX", "minY", "maxX", "maxY", "color"});
         FloorPatch p;
@@ -280,8 +286,8 @@ class Parser {
     c.name = required(e, "name");
     for (const auto& other : s_.controllers)
       if (other.name == c.name)
-        throw error(e, "<Controller>: controller name '" + c.name + "' already used on line " +
-                           std::to_string(other.line));
+        throw error(
+            e, "<Controller>: controller name '" + c.name + "' already used on line " + std::to_string(other.line));
     c.type = required(e, "type");
     c.className = text(e, "class", "");
     c.robotToControl = required(e, "robotToControl");
@@ -296,8 +302,8 @@ class Parser {
         throw error(e, "<Controller class>: the built-in type Scripted takes no class (got '" + c.className + "')");
       c.className = "Scripted";
     } else {
-      throw error(e, "<Controller type>: unknown controller type '" + c.type +
-                         "'; expected Scripted or Plugin:PATH/libX.so");
+      throw error(
+          e, "<Controller type>: unknown controller type '" + c.type + "'; expected Scripted or Plugin:PATH/libX.so");
     }
     s_.controllers.push_back(c);
   }
@@ -324,18 +330,18 @@ class Parser {
       } else if (n == "Controller") {
         controller(c);
       } else {
-        throw error(c, "<Scenario>: unknown element <" + n +
-                           ">; expected <World>, <Map>, <Robot>, <Plugin> or <Controller>");
+        throw error(
+            c, "<Scenario>: unknown element <" + n + ">; expected <World>, <Map>, <Robot>, <Plugin> or <Controller>");
       }
     }
     // Cross-checks once everything is read.
     const Bounds b{-s_.map.width / 2, s_.map.width / 2, -s_.map.length / 2, s_.map.length / 2};
     for (const auto& r : s_.robots)
       if (r.pose.x < b.minX || r.pose.x > b.maxX || r.pose.y < b.minY || r.pose.y > b.maxY)
-        throw annevo::UserError("robot '" + r.name + "' at (" + std::to_string(r.pose.x) + ", " +
-                                    std::to_string(r.pose.y) + ") is outside the floor; expected x in [" +
-                                    std::to_string(b.minX) + ", " + std::to_string(b.maxX) + "], y in [" +
-                                    std::to_string(b.minY) + ", " + std::to_string(b.maxY) + "]",
+        throw annevo::UserError("robot '" + r.name + "' at (" + annevo::numberText(r.pose.x) + ", " +
+                                    annevo::numberText(r.pose.y) + ") is outside the floor; expected x in [" +
+                                    annevo::numberText(b.minX) + ", " + annevo::numberText(b.maxX) + "], y in [" +
+                                    annevo::numberText(b.minY) + ", " + annevo::numberText(b.maxY) + "]",
                                 s_.file, r.line);
     for (const auto& c : s_.controllers) {
       bool found = false;
@@ -343,10 +349,10 @@ class Parser {
       if (!found) {
         std::string names;
         for (const auto& r : s_.robots) names += (names.empty() ? "" : ", ") + r.name;
-        throw annevo::UserError("<Controller name=\"" + c.name + "\">: robotToControl '" + c.robotToControl +
-                                    "' is not a robot of this scenario; expected one of: " +
-                                    (names.empty() ? "(no robots)" : names),
-                                s_.file, c.line);
+        throw annevo::UserError(
+            "<Controller name=\"" + c.name + "\">: robotToControl '" + c.robotToControl +
+                "' is not a robot of this scenario; expected one of: " + (names.empty() ? "(no robots)" : names),
+            s_.file, c.line);
       }
     }
   }

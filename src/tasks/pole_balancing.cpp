@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "annevo/error.h"
+#include "annevo/number_text.h"
 
 namespace tasks {
 
@@ -98,9 +99,9 @@ PoleBalancingTask::PoleBalancingTask(int poles, bool velocities, TaskOptions opt
   options_.validate();
   const double limit = CartPole::failureAngle(poles_);
   if (!(std::fabs(options_.initialAngleRad) < limit))
-    throw annevo::UserError("task option initialAngleRad = " + std::to_string(options_.initialAngleRad) +
+    throw annevo::UserError("task option initialAngleRad = " + annevo::numberText(options_.initialAngleRad) +
                             ": expected a starting angle inside the failure angle (|angle| < " +
-                            std::to_string(limit) + " rad)");
+                            annevo::numberText(limit, 6) + " rad)");
 }
 
 std::string PoleBalancingTask::name() const {
@@ -137,9 +138,9 @@ std::array<CartPoleState, PoleBalancingTask::kGeneralizationStarts> PoleBalancin
       for (double ft : kFractions)
         for (double ftd : kFractions) {
           CartPoleState& s = starts[n++];
-          s.x = fx * 4.32 - 2.16;                     // m, in [-2.16, 2.16]
-          s.xDot = fxd * 2.70 - 1.35;                 // m/s, in [-1.35, 1.35]
-          s.theta1 = ft * 0.12566304 - 0.06283152;    // rad, in [-3.6, 3.6] deg
+          s.x = fx * 4.32 - 2.16;                       // m, in [-2.16, 2.16]
+          s.xDot = fxd * 2.70 - 1.35;                   // m/s, in [-1.35, 1.35]
+          s.theta1 = ft * 0.12566304 - 0.06283152;      // rad, in [-3.6, 3.6] deg
           s.theta1Dot = ftd * 0.30019504 - 0.15009752;  // rad/s, in [-8.6, 8.6] deg/s
         }
   return starts;
@@ -148,9 +149,9 @@ std::array<CartPoleState, PoleBalancingTask::kGeneralizationStarts> PoleBalancin
 void PoleBalancingTask::checkNet(const ann::RTNN& net) const {
   const evo::Problem p = problem();
   if (net.incount() != p.inputs || net.outcount() != p.outputs)
-    throw annevo::UserError("task " + name() + ": the network has " + std::to_string(net.incount()) +
-                            " inputs and " + std::to_string(net.outcount()) + " outputs; expected " +
-                            std::to_string(p.inputs) + " inputs and " + std::to_string(p.outputs) + " output");
+    throw annevo::UserError("task " + name() + ": the network has " + std::to_string(net.incount()) + " inputs and " +
+                            std::to_string(net.outcount()) + " outputs; expected " + std::to_string(p.inputs) +
+                            " inputs and " + std::to_string(p.outputs) + " output");
 }
 
 std::uint64_t PoleBalancingTask::episode(const ann::CompiledNet& model, ann::NetState& state,
@@ -167,8 +168,8 @@ std::uint64_t PoleBalancingTask::episode(const ann::CompiledNet& model, ann::Net
                      : runLoop<2, false>(model, state, start, maxSteps, scale, n, t, jiggles);
 }
 
-std::uint64_t PoleBalancingTask::runEpisode(const ann::RTNN& net, const CartPoleState& start,
-                                            std::uint64_t maxSteps, std::span<double> jiggles) const {
+std::uint64_t PoleBalancingTask::runEpisode(const ann::RTNN& net, const CartPoleState& start, std::uint64_t maxSteps,
+                                            std::span<double> jiggles) const {
   checkNet(net);
   const ann::RTNN local(net);  // compiled() of a copy: never writes to `net` (thread safety)
   const ann::CompiledNet& model = local.compiled();

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "annevo/error.h"
+#include "annevo/number_text.h"
 #include "tasks/pole_balancing.h"
 #include "tasks/xor.h"
 
@@ -14,13 +15,12 @@ void TaskOptions::validate() const {
   if (fitness != "steps" && fitness != "gruau")
     throw annevo::UserError("task option fitness = '" + fitness + "': expected 'steps' or 'gruau'");
   if (!std::isfinite(outputScale) || !(outputScale > 0.0))
-    throw annevo::UserError("task option outputScale = " + std::to_string(outputScale) +
+    throw annevo::UserError("task option outputScale = " + annevo::numberText(outputScale) +
                             ": expected a finite number > 0");
   if (!std::isfinite(initialAngleRad))
     throw annevo::UserError("task option initialAngleRad: expected a finite angle in radians");
   if (successSteps == 0) throw annevo::UserError("task option successSteps = 0: expected at least 1");
-  if (gruauMinGeneralization < 0 ||
-      gruauMinGeneralization > static_cast<int>(PoleBalancingTask::kGeneralizationStarts))
+  if (gruauMinGeneralization < 0 || gruauMinGeneralization > static_cast<int>(PoleBalancingTask::kGeneralizationStarts))
     throw annevo::UserError("task option gruauMinGeneralization = " + std::to_string(gruauMinGeneralization) +
                             ": expected 0 to 625");
   if (netStepsPerAction < 1 || netStepsPerAction > 100)

@@ -168,6 +168,9 @@ void checkMaxEvaluations(std::uint64_t maxEvaluations) {
 }  // namespace
 
 unsigned resolveThreads(unsigned threads) {
+  if (threads > kMaxThreads)
+    throw annevo::UserError("threads = " + std::to_string(threads) + ": expected 0 (all cores) to " +
+                            std::to_string(kMaxThreads));
   if (threads > 0) return threads;
   const unsigned hw = std::thread::hardware_concurrency();
   return hw > 0 ? hw : 1;

@@ -183,6 +183,13 @@ TEST(Runner, KnownRunsAreCopiedAndTheRestRun) {
   EXPECT_THROW(tasks::runBenchmarks({wrong}, 1), std::invalid_argument);
 }
 
+TEST(Runner, AnAbsurdThreadCountIsAUserErrorNotACrash) {
+  EXPECT_EQ(tasks::resolveThreads(3), 3u);
+  EXPECT_GE(tasks::resolveThreads(0), 1u);
+  EXPECT_THROW(tasks::resolveThreads(tasks::kMaxThreads + 1), annevo::UserError);
+  EXPECT_THROW(tasks::runBenchmark(FirstWeightTask(0.9), config(2, 100000)), annevo::UserError);
+}
+
 TEST(Runner, OneRunEvaluatingItsBatchesInParallelGivesTheSerialResult) {
   const FirstWeightTask task(0.99);
   const evo::ParamMap params = {{"PopulationSize", "64"}, {"WeightRange", "1"}};

@@ -900,7 +900,8 @@ void registerEvoCommands(CLI::App& app) {
         ->capture_default_str()
         ->check(kAtLeastOne);
     sub->add_option("--threads", o->setting.threads, "Threads (0: all cores); results do not depend on it")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(CLI::Range(0u, tasks::kMaxThreads));
     sub->add_option("--json", o->jsonOut, "Write runs and summary as JSON to this file");
     sub->add_option("--save-winners", o->winnersDir, "Write each solved run's winner as DIR/winner-seed-<seed>.dot");
     sub->callback([o] { benchmark(*o); });
@@ -914,7 +915,8 @@ void registerEvoCommands(CLI::App& app) {
     sub->add_option("file", o->file, "Experiment file (JSON, docs/experiments.md)")->required();
     sub->add_option("--runs", o->runs, "Runs per row, overriding the file")->check(kAtLeastOne);
     sub->add_option("--threads", o->threads, "Threads (0: all cores); results do not depend on it")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(CLI::Range(0u, tasks::kMaxThreads));
     sub->add_option("--json", o->jsonOut, "Write every row's runs and summary as JSON to this file");
     sub->add_option("--markdown", o->markdownOut, "Write the table as Markdown to this file");
     sub->add_option("--reuse", o->reuseFile,
