@@ -387,6 +387,9 @@ std::string resolvePluginPath(const std::string& path, const std::string& scenar
 }
 
 void GetConfig::parseFile(const std::string& file) {
+  std::error_code ec;
+  if (fs::is_directory(file, ec))
+    throw annevo::UserError("is a directory; expected an XML scenario file (e.g. scenarios/food_gathering.xml)", file);
   std::ifstream in(file, std::ios::binary);
   if (!in) throw annevo::UserError("cannot open the scenario file; expected a readable XML file", file);
   std::stringstream ss;

@@ -85,6 +85,17 @@ class Trace {
   std::ofstream out_;
 };
 
+// An output file named on the command line is checked before the run, not
+// after it: its folder must exist and it must not be a folder.
+void checkOutputFile(const std::string& path, const std::string& flag) {
+  if (path.empty()) return;
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw annevo::UserError(flag + ": is a folder; expected a file name", path);
+  const fs::path parent = fs::absolute(path, ec).parent_path();
+  if (!fs::is_directory(parent, ec))
+    throw annevo::UserError(flag + ": the folder " + parent.string() + " does not exist", path);
+}
+
 int run(const Options& o) {
   const bool wantsPictures = o.gui || !o.screenshot.empty() || !o.screenshotEvery.empty();
 #ifndef SWARMSIM_HAVE_RENDER
@@ -102,7 +113,11 @@ int run(const Options& o) {
     if (!end || *end || every <= 0)
       throw annevo::UserError("--screenshot-every K DIR: expected a positive integer K, got '" + k + "'");
     everyDir = o.screenshotEvery[1];
-    fs::create_directories(everyDir);
+    std::error_code ec;
+    fs::create_directories(everyDir, ec);
+    if (ec || !fs::is_directory(everyDir, ec))
+      throw annevo::UserError("--screenshot-every: cannot create the folder" + (ec ? ": " + ec.message() : ""),
+                              everyDir);
   }
 
   sim::GetConfig config;
@@ -113,6 +128,8 @@ int run(const Options& o) {
   std::error_code ec;
   fs::create_directories(outputDir, ec);
   if (ec) throw annevo::UserError("cannot create the output folder: " + ec.message(), outputDir);
+  checkOutputFile(o.trace, "--trace");  // after the output folder, which may hold them
+  checkOutputFile(o.screenshot, "--screenshot");
 
   const double dt = scenario.world.timeStep;
   std::uint64_t total = 0;
@@ -201,7 +218,7 @@ int main(int argc, char** argv) {
   auto* steps = app.add_option("--steps", o.steps, "Ticks to run")->check(CLI::NonNegativeNumber);
   seconds->excludes(steps);
   seconds->check(CLI::NonNegativeNumber);
-  app.add_option("--seed", o.seed, "Run seed (default: <World seed>)");
+  app.add_option("--seed", o.seed, "Run seed (default: <World seed>)")->check(CLI::NonNegativeNumber);
   app.add_option("--output", o.output, "The run's output folder, handed to plugins (default: runs/DATE-TIME-seedS)");
   app.add_option("--trace", o.trace, "Write every robot's pose each tick as CSV (time,robot,x,y,z,yaw)");
   app.add_flag("--gui", o.gui, "Open a window (orbit camera: drag to rotate, wheel to zoom)");

@@ -106,7 +106,8 @@ TEST(Scenario, AnUnknownAttributeNamesItsLineAndTheExpectedAttributes) {
 }
 
 TEST(Scenario, AnUnknownSensorSettingNamesItsLine) {
-  const std::string e = failure("<Scenario>\n<Robot name=\"r0\">\n<Sensor type=\"camera\" pixles=\"3\"/>\n</Robot>\n</Scenario>");
+  const std::string e =
+      failure("<Scenario>\n<Robot name=\"r0\">\n<Sensor type=\"camera\" pixles=\"3\"/>\n</Robot>\n</Scenario>");
   EXPECT_NE(e.find("inline.xml:3:"), std::string::npos) << e;
   EXPECT_NE(e.find("unknown attribute 'pixles'"), std::string::npos) << e;
 }
@@ -124,7 +125,8 @@ TEST(Scenario, ABadNumberNamesTheAttributeAndWhatWasExpected) {
 
 TEST(Scenario, AControllerForAMissingRobotNamesTheRobotsThereAre) {
   const std::string e = failure(
-      "<Scenario>\n<Robot name=\"r0\"/>\n<Controller name=\"c\" type=\"Scripted\" robotToControl=\"r9\"/>\n</Scenario>");
+      "<Scenario>\n<Robot name=\"r0\"/>\n<Controller name=\"c\" type=\"Scripted\" "
+      "robotToControl=\"r9\"/>\n</Scenario>");
   EXPECT_NE(e.find("inline.xml:3:"), std::string::npos) << e;
   EXPECT_NE(e.find("robotToControl 'r9'"), std::string::npos) << e;
   EXPECT_NE(e.find("expected one of: r0"), std::string::npos) << e;
@@ -134,7 +136,9 @@ TEST(Scenario, AMissingPluginLibraryNamesTheSearchedFolders) {
   std::string e = failure("<Scenario>\n\n<Plugin name=\"libnothere.so\" path=\"lib/\"/>\n</Scenario>");
   EXPECT_NE(e.find("inline.xml:3:"), std::string::npos) << e;
   EXPECT_NE(e.find("plugin library 'lib/libnothere.so' not found"), std::string::npos) << e;
-  e = failure("<Scenario><Robot name=\"r0\"/>\n<Controller name=\"c\" type=\"Plugin:libnothere.so\" robotToControl=\"r0\"/></Scenario>");
+  e = failure(
+      "<Scenario><Robot name=\"r0\"/>\n<Controller name=\"c\" type=\"Plugin:libnothere.so\" "
+      "robotToControl=\"r0\"/></Scenario>");
   EXPECT_NE(e.find("inline.xml:2:"), std::string::npos) << e;
   EXPECT_NE(e.find("not found"), std::string::npos) << e;
 }
@@ -174,14 +178,36 @@ TEST(Scenario, SwarmsimExitsNonZeroWithFileAndLineForABadScenario) {
   EXPECT_NE(missing.find("cannot open"), std::string::npos) << missing;
 }
 
+// Bad flags are rejected before the run starts, with exit code 2 and the flag
+// named: a run of hours must not end in "cannot write the trace".
+TEST(Scenario, SwarmsimRejectsBadFlagsBeforeRunning) {
+  const std::string arena = std::string(ANNEVO_SOURCE_DIR) + "/scenarios/epuck_arena.xml --steps 5 --quiet ";
+  const std::string tmp = std::filesystem::temp_directory_path().string();
+  const std::pair<std::string, std::string> cases[] = {
+      {arena + "--trace " + tmp, "--trace: is a folder"},
+      {arena + "--trace /nonexistent/folder/trace.csv", "--trace: the folder /nonexistent/folder does not exist"},
+      {arena + "--screenshot /nonexistent/folder/x.png", "--screenshot"},  // no folder, or no display
+      {arena + "--seed -5", "--seed"},
+      {arena + "--steps -1", "--steps"},
+      {std::string(ANNEVO_SOURCE_DIR) + "/scenarios --quiet", "is a directory; expected an XML scenario file"},
+  };
+  for (const auto& [args, needle] : cases) {
+    int code = 0;
+    const std::string out = runSwarmsim(args, code);
+    EXPECT_EQ(code, 2) << args << "\n" << out;
+    EXPECT_NE(out.find(needle), std::string::npos) << args << "\n" << out;
+  }
+}
+
 TEST(Scenario, TheShippedArenaRunsHeadlessAndWritesATrace) {
   const auto dir = std::filesystem::temp_directory_path() / "swarmsim_test_run";
   std::filesystem::remove_all(dir);
   const std::string trace = (dir / "trace.csv").string();
   int code = -1;
-  const std::string out = runSwarmsim(std::string(ANNEVO_SOURCE_DIR) + "/scenarios/epuck_arena.xml --steps 50 --output " +
-                                          dir.string() + " --trace " + trace + " --quiet",
-                                      code);
+  const std::string out =
+      runSwarmsim(std::string(ANNEVO_SOURCE_DIR) + "/scenarios/epuck_arena.xml --steps 50 --output " + dir.string() +
+                      " --trace " + trace + " --quiet",
+                  code);
   EXPECT_EQ(code, 0) << out;
   std::ifstream in(trace);
   std::string header;

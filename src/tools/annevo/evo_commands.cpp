@@ -878,7 +878,9 @@ void registerEvoCommands(CLI::App& app) {
     sub->add_option("--runs", o->setting.runs, "Independent runs (thesis: 30)")
         ->capture_default_str()
         ->check(kAtLeastOne);
-    sub->add_option("--seed", o->setting.seed, "Base seed; run r uses deriveSeed(seed, {r})")->capture_default_str();
+    sub->add_option("--seed", o->setting.seed, "Base seed; run r uses deriveSeed(seed, {r})")
+        ->capture_default_str()
+        ->check(CLI::NonNegativeNumber);
     sub->add_option("--param", o->params, "Algorithm parameter NAME=VALUE (repeatable)");
     sub->add_option("--output-scale", o->setting.outputScale, "Network output x scale = force (thesis 6.1)")
         ->capture_default_str();
