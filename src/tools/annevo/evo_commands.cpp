@@ -721,25 +721,6 @@ void experiment(const ExperimentOptions& o) {
     return;
   }
 
-  // Table layout: the row's columns, ours, the thesis's, the ratio of means.
-  std::vector<std::string> header = ex.columns;
-  const std::size_t ours = header.size();
-  for (const char* h :
-       {"solved", "min", "max", "mean", "median", "ref min", "ref max", "ref mean", "ref median", "mean/ref"})
-    header.push_back(h);
-  std::vector<std::size_t> width;
-  for (const std::string& h : header) width.push_back(std::max<std::size_t>(h.size(), 7));
-
-  if (!ex.title.empty()) std::cout << ex.title << "\n";
-  if (!ex.source.empty()) std::cout << "(" << ex.source << ")\n";
-  auto printLine = [&](const std::vector<std::string>& cells) {
-    for (std::size_t i = 0; i < cells.size(); ++i)
-      std::cout << (i ? "  " : "") << (i < ours ? padded(cells[i], width[i]) : rightAligned(cells[i], width[i]));
-    std::cout << "\n";
-  };
-  printLine(header);
-  std::cout.flush();
-
   // All rows' runs go into one pool (tasks::runBenchmarks), so no core idles
   // while a row's last run finishes; a row is printed as soon as it and every
   // row above it are done.
@@ -757,10 +738,27 @@ void experiment(const ExperimentOptions& o) {
     runsTotal += s.runs;
     jobs.push_back(std::move(job));
   }
-  if (reused.active()) {
+
+  // Table layout: the row's columns, ours, the thesis's, the ratio of means.
+  std::vector<std::string> header = ex.columns;
+  const std::size_t ours = header.size();
+  for (const char* h :
+       {"solved", "min", "max", "mean", "median", "ref min", "ref max", "ref mean", "ref median", "mean/ref"})
+    header.push_back(h);
+  std::vector<std::size_t> width;
+  for (const std::string& h : header) width.push_back(std::max<std::size_t>(h.size(), 7));
+
+  if (reused.active())
     std::cout << "--reuse: " << reusedTotal << " of " << runsTotal << " runs copied from " << reused.file() << "\n";
-    std::cout.flush();
-  }
+  if (!ex.title.empty()) std::cout << ex.title << "\n";
+  if (!ex.source.empty()) std::cout << "(" << ex.source << ")\n";
+  auto printLine = [&](const std::vector<std::string>& cells) {
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      std::cout << (i ? "  " : "") << (i < ours ? padded(cells[i], width[i]) : rightAligned(cells[i], width[i]));
+    std::cout << "\n";
+  };
+  printLine(header);
+  std::cout.flush();
 
   // The JSON of one finished row; with --json, the rows finished so far are
   // written after every row (the file says "complete": false until the end),
