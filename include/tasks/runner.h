@@ -16,7 +16,9 @@
 //     Task::generalization (e.g. the 625 starting states of Gruau et al. 1996).
 //
 // Threads: runs are spread over the threads; when there are fewer runs than
-// threads, each run evaluates its batches over its share of threads.
+// threads, each run evaluates its batches over its share of threads. A task
+// that is not threadSafe() gets one thread (for every job, when several jobs
+// run in one pool: they share the workers).
 // Results are stored by run index and every run depends only on its seed, so
 // the results are the same for any thread count.
 #pragma once

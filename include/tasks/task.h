@@ -2,7 +2,9 @@
 //
 // A task scores one network. evaluate() is const and keeps its state on the
 // stack, so one Task may evaluate many networks on several threads at once
-// (STYLE.md 7: deterministic, thread-safe).
+// (STYLE.md 7: deterministic, thread-safe). A task that cannot (one that
+// keeps state in members, or wraps a library that is not reentrant) says so
+// with threadSafe() = false, and the runner then evaluates it on one thread.
 #pragma once
 
 #include <cstdint>
@@ -32,6 +34,11 @@ class Task {
   // double pole, Gruau et al. 1996): how many the net holds. nullopt where the
   // task has none.
   virtual std::optional<int> generalization(const ann::RTNN& /*net*/) const { return std::nullopt; }
+  // Whether evaluate() and generalization() may run on several threads at
+  // once on this one object (pagmo's "constant" thread safety). false: the
+  // runner uses one thread for every run of this task; results do not depend
+  // on it, only the speed does.
+  virtual bool threadSafe() const { return true; }
 };
 
 }  // namespace tasks

@@ -181,7 +181,7 @@ RunResult runOnce(const Task& task, const std::string& algorithm, const evo::Par
   checkMaxEvaluations(maxEvaluations);
   const evo::AlgorithmInfo& info = evo::EvolutionAlgorithmFactory::info(algorithm);
   const evo::ParamSet set = evo::parseParams(info.params, params, "algorithm " + algorithm);
-  const unsigned t = resolveThreads(threads);
+  const unsigned t = task.threadSafe() ? resolveThreads(threads) : 1;
   std::optional<BatchPool> pool;
   if (t > 1) pool.emplace(t - 1);
   return runWith(task, info, set, seed, maxEvaluations, pool ? &*pool : nullptr, computeGeneralization, {});
@@ -233,7 +233,9 @@ std::vector<std::vector<RunResult>> runBenchmarks(
 
   // Threads: `outer` workers take whole runs; each evaluates its batches on
   // `inner` threads (itself plus inner - 1 helpers).
-  const unsigned threads = resolveThreads(threadCount);
+  unsigned threads = resolveThreads(threadCount);
+  for (const auto& [j, r] : pairs)
+    if (!jobs[j].task->threadSafe()) threads = 1;  // one unsafe task: every evaluation on this thread
   const unsigned outer = static_cast<unsigned>(std::min<std::size_t>(threads, pairs.size()));
   const unsigned inner = std::max(1u, threads / outer);
 

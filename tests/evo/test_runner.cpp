@@ -3,7 +3,10 @@
 // batch, the cap, results independent of the thread count.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <mutex>
+#include <thread>
 
 #include "annevo/error.h"
 #include "annevo/rng.h"
@@ -181,6 +184,41 @@ TEST(Runner, KnownRunsAreCopiedAndTheRestRun) {
   // A result with another run's seed is a programming error.
   tasks::BenchmarkJob wrong{&task, longer, {first[1]}};
   EXPECT_THROW(tasks::runBenchmarks({wrong}, 1), std::invalid_argument);
+}
+
+// A task that is not thread-safe (it keeps state in members) and records
+// how many of its evaluations ever ran at once.
+class StatefulTask final : public tasks::Task {
+ public:
+  std::string name() const override { return "stateful"; }
+  evo::Problem problem() const override { return {2, 1, 1.0}; }
+  tasks::Evaluation evaluate(const ann::RTNN& net) const override {
+    const int now = ++inside_;
+    for (int seen = mostAtOnce_.load(); now > seen && !mostAtOnce_.compare_exchange_weak(seen, now);) {
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(200));  // room for another thread to come in
+    const double w = net.links().empty() ? -1.0 : net.links()[0].weight;
+    --inside_;
+    return {w, w > 0.95, 1};
+  }
+  bool threadSafe() const override { return false; }
+  int mostAtOnce() const { return mostAtOnce_; }
+
+ private:
+  mutable std::atomic<int> inside_{0}, mostAtOnce_{0};
+};
+
+// The runner gives a task that is not thread-safe one thread, whatever it is
+// asked for, in runBenchmark and in runOnce; the results are the same.
+TEST(Runner, ATaskThatIsNotThreadSafeIsEvaluatedOnOneThread) {
+  const StatefulTask task;
+  const std::vector<tasks::RunResult> many = tasks::runBenchmark(task, config(6, 4, "16"));
+  EXPECT_EQ(task.mostAtOnce(), 1);
+  const tasks::RunResult one = tasks::runOnce(task, "random-search", {{"PopulationSize", "16"}}, 3, 500, 4);
+  EXPECT_EQ(task.mostAtOnce(), 1);
+  const std::vector<tasks::RunResult> serial = tasks::runBenchmark(task, config(6, 1, "16"));
+  for (std::size_t r = 0; r < serial.size(); ++r) EXPECT_EQ(many[r].evaluations, serial[r].evaluations);
+  EXPECT_GT(one.evaluations, 0u);
 }
 
 TEST(Runner, AnAbsurdThreadCountIsAUserErrorNotACrash) {
