@@ -349,6 +349,17 @@ TEST(EvoCli, ExperimentReuseCopiesEarlierRunsAndGivesTheSameTable) {
   ASSERT_EQ(none.exitCode, 0) << none.output;
   EXPECT_NE(none.output.find("--reuse: 0 of 2 runs copied"), std::string::npos) << none.output;
 
+  // Writing over the experiment file or the --reuse file is refused before any run.
+  const Result overInput = annevo("experiment " + exp + " --json " + exp);
+  EXPECT_NE(overInput.exitCode, 0);
+  EXPECT_NE(overInput.output.find("--json would overwrite the experiment file"), std::string::npos) << overInput.output;
+  const std::string five = (dir / "five.json").string(), fiveBefore = readFile(five);
+  const Result overReuse = annevo("experiment " + exp + " --reuse " + five + " --json " + five);
+  EXPECT_NE(overReuse.exitCode, 0);
+  EXPECT_NE(overReuse.output.find("--json would overwrite the --reuse file"), std::string::npos) << overReuse.output;
+  EXPECT_EQ(readFile(exp), kExperiment);
+  EXPECT_EQ(readFile(five), fiveBefore);
+
   // A file that is not an experiment's output is rejected, naming it.
   std::ofstream(dir / "bad.json") << "{\"rows\": [{\"setting\": {}, \"runs\": []}]}";
   const Result bad = annevo("experiment " + exp + " --reuse " + (dir / "bad.json").string());

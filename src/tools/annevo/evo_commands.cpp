@@ -111,6 +111,18 @@ void checkOutputPath(const std::string& path, const std::string& flag) {
   if (std::filesystem::is_directory(path, ec)) throw annevo::UserError(flag + ": is a directory", path);
 }
 
+// Fails if the output file `path` is the input file `input` (the same file
+// under another name too): writing it would destroy what the run reads.
+void checkNotInput(const std::string& path, const std::string& flag, const std::string& input,
+                   const std::string& what) {
+  if (path.empty() || input.empty()) return;
+  std::error_code ec;
+  const bool same = std::filesystem::exists(path, ec)
+                        ? std::filesystem::equivalent(path, input, ec)
+                        : std::filesystem::weakly_canonical(path, ec) == std::filesystem::weakly_canonical(input, ec);
+  if (same) throw annevo::UserError(flag + " would overwrite " + what + "; expected another file name", path);
+}
+
 // CLI11 check: a whole number >= 1 (runs, evaluations).
 const CLI::Validator kAtLeastOne(
     [](std::string& text) -> std::string {
@@ -697,6 +709,10 @@ void experiment(const ExperimentOptions& o) {
   Experiment ex = ExperimentReader(o.file).read();
   checkOutputPath(o.jsonOut, "--json");
   checkOutputPath(o.markdownOut, "--markdown");
+  for (const auto& [out, flag] : {std::pair{o.jsonOut, "--json"}, std::pair{o.markdownOut, "--markdown"}}) {
+    checkNotInput(out, flag, o.file, "the experiment file");
+    checkNotInput(out, flag, o.reuseFile, "the --reuse file (it is rewritten after every row)");
+  }
   const ReusedRuns reused = o.reuseFile.empty() ? ReusedRuns() : ReusedRuns(o.reuseFile);
 
   // Check every row before running any.
