@@ -353,12 +353,12 @@ TEST(EvoCli, ExperimentReuseCopiesEarlierRunsAndGivesTheSameTable) {
   const Result overInput = annevo("experiment " + exp + " --json " + exp);
   EXPECT_NE(overInput.exitCode, 0);
   EXPECT_NE(overInput.output.find("--json would overwrite the experiment file"), std::string::npos) << overInput.output;
-  const std::string five = (dir / "five.json").string(), fiveBefore = readFile(five);
-  const Result overReuse = annevo("experiment " + exp + " --reuse " + five + " --json " + five);
+  const std::string fivePath = (dir / "five.json").string(), fiveBefore = readFile(fivePath);
+  const Result overReuse = annevo("experiment " + exp + " --reuse " + fivePath + " --json " + fivePath);
   EXPECT_NE(overReuse.exitCode, 0);
   EXPECT_NE(overReuse.output.find("--json would overwrite the --reuse file"), std::string::npos) << overReuse.output;
   EXPECT_EQ(readFile(exp), kExperiment);
-  EXPECT_EQ(readFile(five), fiveBefore);
+  EXPECT_EQ(readFile(fivePath), fiveBefore);
 
   // A file that is not an experiment's output is rejected, naming it.
   std::ofstream(dir / "bad.json") << "{\"rows\": [{\"setting\": {}, \"runs\": []}]}";
