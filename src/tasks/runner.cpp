@@ -181,7 +181,8 @@ RunResult runOnce(const Task& task, const std::string& algorithm, const evo::Par
   checkMaxEvaluations(maxEvaluations);
   const evo::AlgorithmInfo& info = evo::EvolutionAlgorithmFactory::info(algorithm);
   const evo::ParamSet set = evo::parseParams(info.params, params, "algorithm " + algorithm);
-  const unsigned t = task.threadSafe() ? resolveThreads(threads) : 1;
+  unsigned t = resolveThreads(threads);
+  if (!task.threadSafe()) t = 1;
   std::optional<BatchPool> pool;
   if (t > 1) pool.emplace(t - 1);
   return runWith(task, info, set, seed, maxEvaluations, pool ? &*pool : nullptr, computeGeneralization, {});
@@ -234,8 +235,8 @@ std::vector<std::vector<RunResult>> runBenchmarks(
   // Threads: `outer` workers take whole runs; each evaluates its batches on
   // `inner` threads (itself plus inner - 1 helpers).
   unsigned threads = resolveThreads(threadCount);
-  for (const auto& [j, r] : pairs)
-    if (!jobs[j].task->threadSafe()) threads = 1;  // one unsafe task: every evaluation on this thread
+  for (std::size_t j = 0; j < jobs.size(); ++j)
+    if (remaining[j] > 0 && !jobs[j].task->threadSafe()) threads = 1;  // every evaluation on this thread
   const unsigned outer = static_cast<unsigned>(std::min<std::size_t>(threads, pairs.size()));
   const unsigned inner = std::max(1u, threads / outer);
 

@@ -785,9 +785,8 @@ void experiment(const ExperimentOptions& o) {
     if (refMean && *refMean > 0 && sum.meanEvaluations) ratio = *sum.meanEvaluations / *refMean;
     return ratio;
   };
-  auto rowJson = [&](std::size_t r, const std::vector<tasks::RunResult>& results) {
+  auto rowJson = [&](std::size_t r, const std::vector<tasks::RunResult>& results, const tasks::Summary& sum) {
     const Row& row = ex.rows[r];
-    const tasks::Summary sum = tasks::summarize(results);
     json cols = json::object();
     for (const std::string& c : ex.columns) cols[c] = columnValue(row, c, paramsOf[r]);
     json j = {{"columns", cols},
@@ -808,10 +807,9 @@ void experiment(const ExperimentOptions& o) {
     if (reused.active()) j["reused_from"] = reused.file();
     return j;
   };
-  std::vector<std::optional<json>> rowsDone(ex.rows.size());
+  std::vector<std::optional<json>> rowsDone(ex.rows.size());  // set when the row is done
   ProgressLine progress("");
   std::vector<std::vector<std::string>> table(ex.rows.size());
-  std::vector<char> done(ex.rows.size(), 0);
   std::size_t printed = 0;
   auto rowDone = [&](std::size_t r, const std::vector<tasks::RunResult>& results) {
     const Row& row = ex.rows[r];
@@ -832,21 +830,15 @@ void experiment(const ExperimentOptions& o) {
     if (ratio) std::snprintf(ratioText, sizeof ratioText, "%.2f", *ratio);
     cells.push_back(ratioText);
     table[r] = std::move(cells);
-    done[r] = 1;
-    rowsDone[r] = rowJson(r, results);
+    rowsDone[r] = rowJson(r, results, sum);
     if (!o.jsonOut.empty()) writeText(o.jsonOut, experimentJson(rowsDone, false).dump(2) + "\n");
-    if (printed < ex.rows.size() && done[printed]) progress.clear();
-    for (; printed < ex.rows.size() && done[printed]; ++printed) printLine(table[printed]);
+    if (printed < ex.rows.size() && rowsDone[printed]) progress.clear();
+    for (; printed < ex.rows.size() && rowsDone[printed]; ++printed) printLine(table[printed]);
     std::cout.flush();
   };
-  const std::vector<std::vector<tasks::RunResult>> resultsOf =
-      tasks::runBenchmarks(jobs, o.threads, progress.callback(), rowDone);
+  tasks::runBenchmarks(jobs, o.threads, progress.callback(), rowDone);  // every row reported by rowDone
 
-  if (!o.jsonOut.empty()) {
-    std::vector<std::optional<json>> rows;
-    for (std::size_t r = 0; r < ex.rows.size(); ++r) rows.push_back(rowJson(r, resultsOf[r]));
-    writeText(o.jsonOut, experimentJson(rows, true).dump(2) + "\n");
-  }
+  if (!o.jsonOut.empty()) writeText(o.jsonOut, experimentJson(rowsDone, true).dump(2) + "\n");
   if (!o.markdownOut.empty()) {
     std::ostringstream md;
     if (!ex.title.empty()) md << "## " << ex.title << "\n\n";
