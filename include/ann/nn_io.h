@@ -3,8 +3,11 @@
 // The saved form of an RTNN is a Graphviz digraph (schema: docs/dot-format.md):
 //   graph    annevo_format=1, incount, outcount
 //   node     name = neuron id; type (input|output|hidden), activation, theta,
-//            order (hidden neurons: position among the hidden neurons)
-//   edge     w (the link weight), order (the link's position in RTNN::links())
+//            order (hidden neurons: position among the hidden neurons),
+//            optional name (inputs, outputs: the sensor or actuator, "ir3")
+//   edge     w (the link weight), order (the link's position in RTNN::links());
+//            invisible edges with annevo_layout=order chain the inputs and the
+//            outputs so that every picture draws them in id order (not links)
 // Numbers are written as the shortest decimal that reads back bit-identical
 // (std::to_chars), so save -> load -> save gives identical bytes and a loaded
 // net computes identical outputs. Labels carry the same numbers rounded for
@@ -27,6 +30,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "ann/rtnn.h"
 
@@ -43,29 +47,46 @@ struct GraphDeleter {
 };
 using GraphPtr = std::unique_ptr<Agraph_s, GraphDeleter>;
 
+// What the input and the output neurons stand for, in neuron order: the
+// sensor value or actuator each one is wired to ("ir3", "food.left",
+// "wheel.right"; docs/dot-format.md "Names"). Each vector is empty (no names)
+// or holds one entry per input / output; an entry may be "" (unnamed).
+struct NeuronNames {
+  std::vector<std::string> inputs, outputs;
+  bool empty() const { return inputs.empty() && outputs.empty(); }
+  bool operator==(const NeuronNames&) const = default;
+};
+
+// Why `name` cannot be a neuron name (empty, longer than 64 bytes, a control
+// character, '"' or '\\'), or nullopt when it can.
+std::optional<std::string> neuronNameProblem(std::string_view name);
+
 class NNOutput {
  public:
   // Thesis generateGraph(): the network as a Graphviz digraph carrying every
   // attribute of the file format plus display attributes, with subgraphs
   // clusters cluster_inputs and cluster_outputs (rank=same) and a plain
   // subgraph "hidden".
-  static GraphPtr generateGraph(const RTNN& net);
+  // `names` (sizes 0 or the net's counts, each passing neuronNameProblem;
+  // std::invalid_argument otherwise) label the inputs and outputs.
+  static GraphPtr generateGraph(const RTNN& net, const NeuronNames& names = {});
 
   // The canonical .dot text of `net` (what outputToFile(net, p, "dot") writes).
-  // Deterministic: equal networks give equal bytes.
-  static std::string toDot(const RTNN& net);
+  // Deterministic: equal networks (and names) give equal bytes.
+  static std::string toDot(const RTNN& net, const NeuronNames& names = {});
 
   // Thesis outputToBuffer(): `format` is "dot", "png" or "svg". PNG and SVG are
   // laid out with dot; "dot" is the canonical text, or with layout=true
   // Graphviz's own dot output with positions (which NNInput also reads).
   // Unknown format: annevo::UserError.
-  static std::string outputToBuffer(const RTNN& net, std::string_view format = "dot", bool layout = false);
+  static std::string outputToBuffer(const RTNN& net, std::string_view format = "dot", bool layout = false,
+                                    const NeuronNames& names = {});
 
   // Thesis outputToFile(): outputToBuffer() written atomically to `path`
   // (temporary file beside it, then rename). Errors: annevo::UserError naming
   // the file.
   static void outputToFile(const RTNN& net, const std::string& path, std::string_view format = "dot",
-                           bool layout = false);
+                           bool layout = false, const NeuronNames& names = {});
 
   // "dot", "png" or "svg" from a path's extension (case-insensitive), or
   // nullopt for any other extension.
@@ -74,10 +95,12 @@ class NNOutput {
 
 class NNInput {
  public:
-  // Thesis readFromFile(): the network saved in the .dot file `path`.
-  static RTNN readFromFile(const std::string& path);
+  // Thesis readFromFile(): the network saved in the .dot file `path`; the
+  // names of its inputs and outputs go to `names` when given (empty vectors
+  // for a file without names).
+  static RTNN readFromFile(const std::string& path, NeuronNames* names = nullptr);
   // The same from text in memory; `name` stands for the file in messages.
-  static RTNN readFromString(std::string_view text, const std::string& name = "<string>");
+  static RTNN readFromString(std::string_view text, const std::string& name = "<string>", NeuronNames* names = nullptr);
 };
 
 // Shortest decimal text of a finite or non-finite double that reads back

@@ -6,7 +6,11 @@
 //     subgraph for hidden) holding its neurons in RTNN::neurons() order, then
 //     the links in RTNN::links() order, each with its position (order).
 //     Numbers are the shortest round-trip decimals of std::to_chars, so the
-//     bytes depend only on the network.
+//     bytes depend only on the network (and the names of its inputs and
+//     outputs). Invisible layout edges chain the inputs, and the outputs,
+//     from the last to the first: with remincross=false, dot then draws each
+//     group top to bottom in id order instead of shuffling it to save
+//     crossings.
 //  2. generateGraph() builds the same graph through the cgraph API; PNG, SVG and
 //     laid-out dot are rendered from it with gvLayout("dot") + gvRenderData.
 // Reading (NNInput):
@@ -159,6 +163,7 @@ Attributes graphAttributes(const RTNN& net) {
           {"outcount", std::to_string(net.outcount())},
           {"rankdir", "LR"},
           {"newrank", "true"},
+          {"remincross", "false"},
           {"ranksep", "1.1"},
           {"nodesep", "0.35"},
           {"fontname", "Helvetica"},
@@ -189,12 +194,12 @@ Attributes nodeStyle(NeuronType t) {
   return {};
 }
 
-// Node data (exact) and label (display): "id", plus activation and a rounded
-// threshold for neurons that compute. A hidden neuron also carries its
-// position among the hidden neurons (`hiddenOrder`), which Graphviz tools that
-// rewrite the file do not keep.
-Attributes nodeAttributes(const Neuron& n, std::size_t hiddenOrder) {
-  std::string label = std::to_string(n.id);
+// Node data (exact) and label (display): the name, else the id, plus
+// activation and a rounded threshold for neurons that compute. A hidden neuron
+// also carries its position among the hidden neurons (`hiddenOrder`), which
+// Graphviz tools that rewrite the file do not keep.
+Attributes nodeAttributes(const Neuron& n, std::size_t hiddenOrder, const std::string& name) {
+  std::string label = name.empty() ? std::to_string(n.id) : name;
   if (n.type != NeuronType::Input) {
     label += "\\n";
     label += toString(n.activation);
@@ -204,7 +209,49 @@ Attributes nodeAttributes(const Neuron& n, std::size_t hiddenOrder) {
                    {"activation", std::string(toString(n.activation))},
                    {"theta", formatExact(n.theta)}};
   if (n.type == NeuronType::Hidden) attrs.emplace_back("order", std::to_string(hiddenOrder));
+  if (!name.empty()) attrs.emplace_back("name", name);
   attrs.emplace_back("label", label);
+  return attrs;
+}
+
+// The name of neuron `index` of `net` in `names` ("" for hidden or unnamed).
+const std::string& nameOf(const RTNN& net, const NeuronNames& names, std::size_t index) {
+  static const std::string none;
+  if (index < net.incount()) return index < names.inputs.size() ? names.inputs[index] : none;
+  index -= net.incount();
+  if (index < net.outcount()) return index < names.outputs.size() ? names.outputs[index] : none;
+  return none;
+}
+
+void checkNames(const RTNN& net, const NeuronNames& names) {
+  if (!names.inputs.empty() && names.inputs.size() != net.incount())
+    throw std::invalid_argument("NeuronNames: " + std::to_string(names.inputs.size()) + " input names for " +
+                                std::to_string(net.incount()) + " inputs");
+  if (!names.outputs.empty() && names.outputs.size() != net.outcount())
+    throw std::invalid_argument("NeuronNames: " + std::to_string(names.outputs.size()) + " output names for " +
+                                std::to_string(net.outcount()) + " outputs");
+  std::unordered_map<std::string_view, int> seen;
+  for (const auto* list : {&names.inputs, &names.outputs})
+    for (const std::string& n : *list) {
+      if (n.empty()) continue;
+      if (auto problem = neuronNameProblem(n)) throw std::invalid_argument("NeuronNames: '" + n + "' " + *problem);
+      if (++seen[n] > 1) throw std::invalid_argument("NeuronNames: '" + n + "' names two neurons");
+    }
+}
+
+// The layout edges of one group (inputs or outputs): ids from the last to the
+// first, so that dot's rankdir=LR draws the first on top.
+std::vector<std::pair<int, int>> layoutChain(const RTNN& net, NeuronType t) {
+  if (t == NeuronType::Hidden) return {};
+  const int first = t == NeuronType::Input ? 0 : static_cast<int>(net.incount());
+  const int count = static_cast<int>(t == NeuronType::Input ? net.incount() : net.outcount());
+  std::vector<std::pair<int, int>> chain;
+  for (int k = count - 1; k > 0; --k) chain.emplace_back(first + k, first + k - 1);
+  return chain;
+}
+
+const Attributes& layoutEdgeAttributes() {
+  static const Attributes attrs{{"style", "invis"}, {"annevo_layout", "order"}};
   return attrs;
 }
 
@@ -254,13 +301,13 @@ void setAll(void* object, const Attributes& attrs) {
 
 struct RawNode {
   std::string name;
-  std::optional<std::string> type, activation, theta, order;  // nullopt: unset
+  std::optional<std::string> type, activation, theta, order, neuronName;  // nullopt: unset
   bool hasLinks = false;
 };
 
 struct RawEdge {
   std::string tail, head;
-  std::optional<std::string> w, order;
+  std::optional<std::string> w, order, layout;
   unsigned long sequence = 0;  // creation order = order in the file
 };
 
@@ -467,8 +514,10 @@ RawGraph parseGraph(std::string_view text, const std::string& file) {
   Agsym_t* activationSym = agattr(root, AGNODE, cstr("activation"), nullptr);
   Agsym_t* thetaSym = agattr(root, AGNODE, cstr("theta"), nullptr);
   Agsym_t* nodeOrderSym = agattr(root, AGNODE, cstr("order"), nullptr);
+  Agsym_t* nameSym = agattr(root, AGNODE, cstr("name"), nullptr);
   Agsym_t* wSym = agattr(root, AGEDGE, cstr("w"), nullptr);
   Agsym_t* orderSym = agattr(root, AGEDGE, cstr("order"), nullptr);
+  Agsym_t* layoutSym = agattr(root, AGEDGE, cstr("annevo_layout"), nullptr);
   raw.nodes.reserve(static_cast<std::size_t>(agnnodes(root)));
   for (Agnode_t* node = agfstnode(root); node != nullptr; node = agnxtnode(root, node)) {
     RawNode rn;
@@ -477,6 +526,7 @@ RawGraph parseGraph(std::string_view text, const std::string& file) {
     rn.activation = valueOf(node, activationSym);
     rn.theta = valueOf(node, thetaSym);
     rn.order = valueOf(node, nodeOrderSym);
+    rn.neuronName = valueOf(node, nameSym);
     rn.hasLinks = agfstedge(root, node) != nullptr;
     raw.nodes.push_back(std::move(rn));
     for (Agedge_t* e = agfstout(root, node); e != nullptr; e = agnxtout(root, e)) {
@@ -485,6 +535,7 @@ RawGraph parseGraph(std::string_view text, const std::string& file) {
       re.head = agnameof(aghead(e));
       re.w = valueOf(e, wSym);
       re.order = valueOf(e, orderSym);
+      re.layout = valueOf(e, layoutSym);
       re.sequence = AGSEQ(e);
       raw.edges.push_back(std::move(re));
     }
@@ -514,8 +565,8 @@ std::string numberProblem(const std::string& text) {
 
 constexpr const char* kActivationChoices = "binary, linear, sigmoid or tanh";
 
-// Step 3: validate and build.
-RTNN buildNetwork(const RawGraph& raw, const std::string& file) {
+// Step 3: validate and build; the names go to `names` when given.
+RTNN buildNetwork(const RawGraph& raw, const std::string& file, NeuronNames* names) {
   using annevo::UserError;
   if (!raw.format)
     throw UserError("not an annevo network: graph attribute annevo_format is missing (expected annevo_format=" +
@@ -652,19 +703,59 @@ RTNN buildNetwork(const RawGraph& raw, const std::string& file) {
     }
   }
 
-  // Links: endpoints, weights, R1-R3, order.
+  // Names: inputs and outputs only, each valid and used once.
+  NeuronNames parsedNames;
+  {
+    std::unordered_map<std::string, int> owner;  // name -> neuron id
+    for (const RawNode& rn : raw.nodes) {
+      if (!rn.neuronName) continue;
+      const Parsed& p = neurons[byName.at(rn.name)];
+      const std::string who = toString(p.type).data() + std::string(" neuron ") + std::to_string(p.id);
+      if (p.type == NeuronType::Hidden)
+        throw UserError(who + ": name='" + printable(*rn.neuronName) +
+                            "' (names are for inputs and outputs: the sensor or actuator a neuron stands for)",
+                        file);
+      if (auto problem = neuronNameProblem(*rn.neuronName))
+        throw UserError(who + ": name '" + printable(*rn.neuronName) + "' " + *problem, file);
+      if (auto [it, fresh] = owner.emplace(*rn.neuronName, p.id); !fresh)
+        throw UserError(who + ": name '" + *rn.neuronName + "' is also the name of neuron " +
+                            std::to_string(it->second) + " (expected each name once)",
+                        file);
+      std::vector<std::string>& list = p.type == NeuronType::Input ? parsedNames.inputs : parsedNames.outputs;
+      list.resize(p.type == NeuronType::Input ? incount : outcount);
+      list[static_cast<std::size_t>(p.id) - (p.type == NeuronType::Input ? 0 : incount)] = *rn.neuronName;
+    }
+  }
+
+  // Links: endpoints, weights, R1-R3, order. Layout edges (annevo_layout)
+  // only order the pictures: they must join two inputs or two outputs.
   struct ParsedLink {
     int from, to;
     double w;
     std::size_t position;
   };
+  std::vector<const RawEdge*> linkEdges;
+  for (const RawEdge& re : raw.edges) {
+    if (!re.layout) {
+      linkEdges.push_back(&re);
+      continue;
+    }
+    const Parsed& from = neurons[byName.at(re.tail)];
+    const Parsed& to = neurons[byName.at(re.head)];
+    const std::string what = "layout edge " + std::to_string(from.id) + " -> " + std::to_string(to.id);
+    if (*re.layout != "order")
+      throw UserError(what + ": annevo_layout='" + printable(*re.layout) + "' (expected \"order\")", file);
+    if (from.type != to.type || from.type == NeuronType::Hidden)
+      throw UserError(what + " must join two inputs or two outputs (it orders them in pictures)", file);
+    if (re.w) throw UserError(what + " has a weight w (a layout edge is not a link; drop w or annevo_layout)", file);
+  }
   std::vector<ParsedLink> links;
-  links.reserve(raw.edges.size());
+  links.reserve(linkEdges.size());
   std::size_t withOrder = 0;
-  std::vector<char> orderTaken(raw.edges.size(), 0);
+  std::vector<char> orderTaken(linkEdges.size(), 0);
   std::unordered_map<std::uint64_t, std::size_t> seenPairs;
-  for (std::size_t k = 0; k < raw.edges.size(); ++k) {
-    const RawEdge& re = raw.edges[k];
+  for (std::size_t k = 0; k < linkEdges.size(); ++k) {
+    const RawEdge& re = *linkEdges[k];
     const Parsed& from = neurons[byName.at(re.tail)];
     const Parsed& to = neurons[byName.at(re.head)];
     const std::string what = "link " + std::to_string(from.id) + " -> " + std::to_string(to.id);
@@ -686,9 +777,9 @@ RTNN buildNetwork(const RawGraph& raw, const std::string& file) {
     if (re.order) {
       ++withOrder;
       auto o = parseCount(*re.order, INT_MAX);
-      if (!o || static_cast<std::size_t>(*o) >= raw.edges.size())
+      if (!o || static_cast<std::size_t>(*o) >= linkEdges.size())
         throw UserError(what + ": order '" + printable(*re.order) + "' is not an integer in 0.." +
-                            std::to_string(raw.edges.size() - 1) + " (the link's position)",
+                            std::to_string(linkEdges.size() - 1) + " (the link's position)",
                         file);
       position = static_cast<std::size_t>(*o);
       if (orderTaken[position]) throw UserError(what + ": another link has order " + std::to_string(position), file);
@@ -716,6 +807,7 @@ RTNN buildNetwork(const RawGraph& raw, const std::string& file) {
   }
   for (const Parsed* p : hidden) net.addHiddenNeuron(p->activation, p->theta, p->id);
   for (const ParsedLink& l : links) net.addLink(l.from, l.to, l.w);
+  if (names) *names = std::move(parsedNames);
   return net;
 }
 
@@ -796,7 +888,18 @@ void GraphDeleter::operator()(Agraph_s* graph) const {
   agclose(graph);
 }
 
-std::string NNOutput::toDot(const RTNN& net) {
+std::optional<std::string> neuronNameProblem(std::string_view name) {
+  if (name.empty()) return "is empty";
+  if (name.size() > 64) return "is longer than 64 bytes";
+  for (unsigned char c : name) {
+    if (c < 0x20 || c == 0x7f) return "holds a control character";
+    if (c == '"' || c == '\\') return "holds a '\"' or '\\' (not allowed in names)";
+  }
+  return std::nullopt;
+}
+
+std::string NNOutput::toDot(const RTNN& net, const NeuronNames& names) {
+  checkNames(net, names);
   std::string out;
   out.reserve(200 + 120 * net.neuroncount() + 110 * net.linkcount());
   out += "// annevo network (RTNN), file format " + std::to_string(kDotFormatVersion) + ": see docs/dot-format.md.\n";
@@ -822,7 +925,12 @@ std::string NNOutput::toDot(const RTNN& net) {
       const Neuron& n = net.neurons()[i];
       if (n.type != type) continue;
       out += "    " + std::to_string(n.id) + ' ';
-      appendAttributes(out, nodeAttributes(n, i - std::min(i, firstHidden)));
+      appendAttributes(out, nodeAttributes(n, i - std::min(i, firstHidden), nameOf(net, names, i)));
+      out += ";\n";
+    }
+    for (const auto& [from, to] : layoutChain(net, type)) {
+      out += "    " + std::to_string(from) + " -> " + std::to_string(to) + ' ';
+      appendAttributes(out, layoutEdgeAttributes());
       out += ";\n";
     }
     out += "  }\n";
@@ -837,7 +945,8 @@ std::string NNOutput::toDot(const RTNN& net) {
   return out;
 }
 
-GraphPtr NNOutput::generateGraph(const RTNN& net) {
+GraphPtr NNOutput::generateGraph(const RTNN& net, const NeuronNames& names) {
+  checkNames(net, names);
   std::lock_guard<std::recursive_mutex> lock(graphvizMutex());
   GraphPtr g(agopen(cstr("rtnn"), Agdirected, nullptr));
   if (!g) throw std::runtime_error("Graphviz could not create a graph");
@@ -861,8 +970,12 @@ GraphPtr NNOutput::generateGraph(const RTNN& net) {
       if (n.type != type) continue;
       const std::string name = std::to_string(n.id);
       nodes[i] = agnode(sub, cstr(name.c_str()), 1);
-      setAll(nodes[i], nodeAttributes(n, i - std::min(i, net.incount() + net.outcount())));
+      setAll(nodes[i], nodeAttributes(n, i - std::min(i, net.incount() + net.outcount()), nameOf(net, names, i)));
       setAll(nodes[i], style);
+    }
+    for (const auto& [from, to] : layoutChain(net, type)) {
+      Agedge_t* e = agedge(sub, nodes[net.indexOf(from)], nodes[net.indexOf(to)], nullptr, 1);
+      setAll(e, layoutEdgeAttributes());
     }
   }
   const auto& links = net.links();
@@ -882,15 +995,15 @@ std::optional<std::string> NNOutput::formatFromExtension(const std::string& path
   return std::nullopt;
 }
 
-std::string NNOutput::outputToBuffer(const RTNN& net, std::string_view format, bool layout) {
+std::string NNOutput::outputToBuffer(const RTNN& net, std::string_view format, bool layout, const NeuronNames& names) {
   if (format != "dot" && format != "png" && format != "svg")
     throw annevo::UserError("unknown output format '" + printable(format) + "' (expected dot, png or svg)");
-  if (format == "dot" && !layout) return toDot(net);
+  if (format == "dot" && !layout) return toDot(net, names);
   std::lock_guard<std::recursive_mutex> lock(graphvizMutex());
   MessageCapture capture;
   GVC_t* gvc = sharedContext();
   if (gvc == nullptr) throw std::runtime_error("Graphviz: cannot create a gvc context");
-  GraphPtr g = generateGraph(net);
+  GraphPtr g = generateGraph(net, names);
   if (gvLayout(gvc, g.get(), "dot") != 0)
     throw std::runtime_error("Graphviz dot layout failed: " + capture.messages);
   LayoutGuard layoutGuard(gvc, g.get());
@@ -903,15 +1016,16 @@ std::string NNOutput::outputToBuffer(const RTNN& net, std::string_view format, b
   return std::string(data, length);
 }
 
-void NNOutput::outputToFile(const RTNN& net, const std::string& path, std::string_view format, bool layout) {
+void NNOutput::outputToFile(const RTNN& net, const std::string& path, std::string_view format, bool layout,
+                            const NeuronNames& names) {
   if (format != "dot" && format != "png" && format != "svg")
     throw annevo::UserError("unknown output format '" + printable(format) + "' (expected dot, png or svg)", path);
-  writeFileAtomically(path, outputToBuffer(net, format, layout));
+  writeFileAtomically(path, outputToBuffer(net, format, layout, names));
 }
 
 // --- NNInput -------------------------------------------------------------------------
 
-RTNN NNInput::readFromString(std::string_view text, const std::string& name) {
+RTNN NNInput::readFromString(std::string_view text, const std::string& name, NeuronNames* names) {
   using annevo::UserError;
   if (text.size() > kMaxFileBytes)
     throw UserError("file too large (" + std::to_string(text.size()) + " bytes; at most " +
@@ -923,10 +1037,10 @@ RTNN NNInput::readFromString(std::string_view text, const std::string& name) {
     throw UserError("binary data (a NUL byte; expected a Graphviz .dot text file)", name, lineAt(text, nul));
   rejectSubgraphEndpoints(text, name);
   const RawGraph raw = parseGraph(text, name);
-  return buildNetwork(raw, name);
+  return buildNetwork(raw, name, names);
 }
 
-RTNN NNInput::readFromFile(const std::string& path) {
+RTNN NNInput::readFromFile(const std::string& path, NeuronNames* names) {
   using annevo::UserError;
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f == nullptr) throw UserError(std::string("cannot open: ") + std::strerror(errno), path);
@@ -941,7 +1055,7 @@ RTNN NNInput::readFromFile(const std::string& path) {
     if (n < sizeof buf) break;
   }
   if (std::ferror(f)) throw UserError(std::string("cannot read: ") + std::strerror(errno), path);
-  return readFromString(text, path);
+  return readFromString(text, path, names);
 }
 
 }  // namespace ann

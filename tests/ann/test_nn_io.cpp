@@ -64,7 +64,7 @@ TEST(NnOutput, CanonicalTextFollowsTheDocumentedSchema) {
       "// Exact values are in theta (neurons) and w (links); labels are rounded for display.\n"
       "digraph rtnn {\n"
       "  graph [annevo_format=\"1\", incount=\"2\", outcount=\"1\", rankdir=\"LR\", newrank=\"true\", "
-      "ranksep=\"1.1\", nodesep=\"0.35\", fontname=\"Helvetica\", fontsize=\"11\"];\n"
+      "remincross=\"false\", ranksep=\"1.1\", nodesep=\"0.35\", fontname=\"Helvetica\", fontsize=\"11\"];\n"
       "  node [fontname=\"Helvetica\", fontsize=\"11\"];\n"
       "  edge [fontname=\"Helvetica\", fontsize=\"9\", arrowsize=\"0.7\"];\n"
       "  subgraph cluster_inputs {\n"
@@ -72,6 +72,7 @@ TEST(NnOutput, CanonicalTextFollowsTheDocumentedSchema) {
       "    node [shape=\"box\", style=\"rounded,filled\", fillcolor=\"#d6e6f7\"];\n"
       "    0 [type=\"input\", activation=\"linear\", theta=\"0\", label=\"0\"];\n"
       "    1 [type=\"input\", activation=\"linear\", theta=\"0\", label=\"1\"];\n"
+      "    1 -> 0 [style=\"invis\", annevo_layout=\"order\"];\n"
       "  }\n"
       "  subgraph cluster_outputs {\n"
       "    graph [label=\"outputs\", rank=\"same\", style=\"rounded,dashed\", color=\"#b5534a\"];\n"
@@ -208,7 +209,7 @@ TEST(NnOutput, GenerateGraphHasOneSubgraphPerNeuronType) {
   ann::GraphPtr g = NNOutput::generateGraph(net);
   ASSERT_TRUE(g);
   EXPECT_EQ(agnnodes(g.get()), 9);
-  EXPECT_EQ(agnedges(g.get()), 20);
+  EXPECT_EQ(agnedges(g.get()), 20 + 2 + 1);  // links, then the layout edges of 3 inputs and 2 outputs
   struct Expect {
     const char* name;
     int nodes;
