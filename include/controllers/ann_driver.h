@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "annevo/error.h"
+#include "ann/nn_io.h"
 #include "ann/rtnn.h"
 #include "sim/robot.h"
 #include "sim/types.h"
@@ -74,6 +75,13 @@ struct DriverConfig {
 
   std::size_t inputCount() const;
   static constexpr std::size_t kOutputs = 2;
+
+  // What each network input and output stands for, in order: "ir0".."ir7"
+  // for a whole sensor, "ir3" for NAME:3, "bias", "food" (one sector) or
+  // "food.left", "food.centre", "food.right" (food0.. beyond three sectors);
+  // "wheel.left", "wheel.right". The names saved in .dot files and drawn in
+  // pictures (driver_names.cpp; each unique and a valid ann neuron name).
+  ann::NeuronNames neuronNames() const;
 
   // Whether `key` is one of the driver's parameters (inputs, input.*, output.*,
   // food.*, netStepsPerTick, inputTiming).

@@ -83,6 +83,7 @@ class RobotController : public sim::ControllerComponentBase, public FoodListener
   void logEvaluation(double fitness, const char* phase, std::size_t generation, const ann::RTNN& net);
   void logGeneration(std::size_t generation);
   void saveBest();
+  double endTime() const;  // simulated s at the end of the current tick (the log's time column)
   std::string resolvePath(const std::string& path) const;
 
   RobotControllerConfig config_;

@@ -31,6 +31,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "ann/rtnn.h"
 #include "tasks/cartpole.h"
@@ -60,6 +61,9 @@ class PoleBalancingTask final : public Task {
   Evaluation evaluate(const ann::RTNN& net) const override;
   // How many of the 625 generalization starts the net holds for 1,000 actions.
   std::optional<int> generalization(const ann::RTNN& net) const override;
+  // x, [x_dot,] theta1, [theta1_dot,] (theta2, [theta2_dot]) in the input
+  // layout above; the output is "force" (neuron_names.cpp).
+  ann::NeuronNames neuronNames() const override;
 
   // The 625 starting states of the generalization test (Gruau et al. 1996, as
   // in NEAT's and ESP's code): x, xDot, theta1, theta1Dot each at
@@ -77,6 +81,10 @@ class PoleBalancingTask final : public Task {
   // tools; evaluate() and generalization() are built on it.
   std::uint64_t runEpisode(const ann::RTNN& net, const CartPoleState& start, std::uint64_t maxSteps,
                            std::span<double> jiggles = {}) const;
+  // The states of that episode from the standard start: the start, then the
+  // state after every action, up to the first one out of bounds (included)
+  // or maxSteps actions (`annevo report` animates it).
+  std::vector<CartPoleState> trajectory(const ann::RTNN& net, std::uint64_t maxSteps) const;
 
   int poles() const { return poles_; }
   bool velocities() const { return velocities_; }
@@ -85,7 +93,8 @@ class PoleBalancingTask final : public Task {
  private:
   void checkNet(const ann::RTNN& net) const;
   std::uint64_t episode(const ann::CompiledNet& model, ann::NetState& state, const CartPoleState& start,
-                        std::uint64_t maxSteps, std::span<double> jiggles) const;
+                        std::uint64_t maxSteps, std::span<double> jiggles,
+                        std::vector<CartPoleState>* trail = nullptr) const;
   // Starts held; adds the actions simulated to stepsUsed.
   int generalizationOf(const ann::CompiledNet& model, ann::NetState& state, std::uint64_t& stepsUsed) const;
 

@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "ann/nn_io.h"
 #include "ann/rtnn.h"
 #include "evo/algorithm.h"
 
@@ -34,6 +35,9 @@ class Task {
   // double pole, Gruau et al. 1996): how many the net holds. nullopt where the
   // task has none.
   virtual std::optional<int> generalization(const ann::RTNN& /*net*/) const { return std::nullopt; }
+  // What each network input and output stands for ("x", "theta1_dot",
+  // "force"), saved with winners in .dot files; empty where unnamed.
+  virtual ann::NeuronNames neuronNames() const { return {}; }
   // Whether evaluate() and generalization() may run on several threads at
   // once on this one object (pagmo's "constant" thread safety). false: the
   // runner uses one thread for every run of this task; results do not depend

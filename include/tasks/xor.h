@@ -26,6 +26,8 @@ class XorTask final : public Task {
   std::string name() const override { return "xor"; }
   evo::Problem problem() const override;
   Evaluation evaluate(const ann::RTNN& net) const override;
+  // x1, x2, bias -> xor (neuron_names.cpp).
+  ann::NeuronNames neuronNames() const override;
 
   // The output for inputs (a, b) after the settling timesteps, from zero states.
   double respond(const ann::RTNN& net, double a, double b) const;

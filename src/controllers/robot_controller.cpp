@@ -146,8 +146,8 @@ void RobotController::initialize() {
     evalLog_.open(c.output + "/evaluations.csv");
     genLog_.open(c.output + "/generations.csv");
     if (ec || !evalLog_ || !genLog_) throw paramError("output", "a writable folder", c.output);
-    evalLog_ << "robot,evaluation,generation,phase,fitness,neurons,links\n";
-    genLog_ << "robot,generation,evaluations,best,mean,median,bestSoFar\n";
+    evalLog_ << "robot,evaluation,generation,phase,fitness,neurons,links,time\n";
+    genLog_ << "robot,generation,evaluations,best,mean,median,bestSoFar,time\n";
   }
 
   // The first network.
@@ -289,7 +289,7 @@ void RobotController::endEvaluation() {
 void RobotController::logEvaluation(double fitness, const char* phase, std::size_t generation, const ann::RTNN& net) {
   if (!evalLog_.is_open()) return;
   evalLog_ << robotName() << ',' << evaluation_ << ',' << generation << ',' << phase << ',' << num(fitness) << ','
-           << net.neuroncount() << ',' << net.linkcount() << '\n';
+           << net.neuroncount() << ',' << net.linkcount() << ',' << num(endTime()) << '\n';
   evalLog_.flush();  // a run may end at any evaluation (requestStop)
 }
 
@@ -303,16 +303,22 @@ void RobotController::logGeneration(std::size_t generation) {
   const double median = n % 2 ? s[n / 2] : (s[n / 2 - 1] + s[n / 2]) / 2.0;
   if (!genLog_.is_open()) return;
   genLog_ << robotName() << ',' << generation << ',' << evaluation_ << ',' << num(s.back()) << ',' << num(mean) << ','
-          << num(median) << ',' << num(bestFitness_) << '\n';
+          << num(median) << ',' << num(bestFitness_) << ',' << num(endTime()) << '\n';
   genLog_.flush();
   evalLog_.flush();
+}
+
+double RobotController::endTime() const {
+  // Called while the evaluation's last tick is processed: that tick ends one step later.
+  return static_cast<double>(gameManager().tick() + 1) * gameManager().timeStep();
 }
 
 void RobotController::saveBest() {
   if (bestSaved_ || !bestNet_ || config_.output.empty()) return;
   // Atomic writes (temporary file, then rename) by NNOutput.
-  ann::NNOutput::outputToFile(*bestNet_, config_.output + "/best.dot", "dot");
-  if (config_.savePng) ann::NNOutput::outputToFile(*bestNet_, config_.output + "/best.png", "png");
+  const ann::NeuronNames names = driver_->config().neuronNames();
+  ann::NNOutput::outputToFile(*bestNet_, config_.output + "/best.dot", "dot", false, names);
+  if (config_.savePng) ann::NNOutput::outputToFile(*bestNet_, config_.output + "/best.png", "png", false, names);
   bestSaved_ = true;
 }
 

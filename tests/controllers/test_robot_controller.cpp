@@ -40,9 +40,18 @@ TEST(RobotController, StopsAfterStopEvolutionGenerationsThenReevaluatesTheBest) 
   const std::string gens = ctest::readFile(out + "/evolver/generations.csv");
   EXPECT_EQ(countLines(gens, "\nr0,"), 2);
   // The best network of evolution is saved and reads back.
-  const ann::RTNN best = ann::NNInput::readFromFile(out + "/evolver/best.dot");
+  ann::NeuronNames names;
+  const ann::RTNN best = ann::NNInput::readFromFile(out + "/evolver/best.dot", &names);
   EXPECT_EQ(best.incount(), 9u);
   EXPECT_EQ(best.outcount(), 2u);
+  // Named by the sensors and wheels they are wired to (the default inputs ir,bias).
+  EXPECT_EQ(names.inputs.front(), "ir0");
+  EXPECT_EQ(names.inputs.back(), "bias");
+  EXPECT_EQ(names.outputs, (std::vector<std::string>{"wheel.left", "wheel.right"}));
+  // The logs end each row with the simulated time the evaluation ended at.
+  EXPECT_NE(evals.find("robot,evaluation,generation,phase,fitness,neurons,links,time\nr0,1,0,evolution,"),
+            std::string::npos);
+  EXPECT_NE(evals.find(",0.2\n"), std::string::npos) << evals;  // the first of 20 ticks of 0.01 s
 }
 
 TEST(RobotController, StopsWhenAnEvaluationReachesStopEvolutionFitness) {
