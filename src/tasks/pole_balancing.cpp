@@ -3,12 +3,14 @@
 // Every choice where the thesis is silent: docs/pole-balancing.md.
 #include "tasks/pole_balancing.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "annevo/error.h"
 #include "annevo/number_text.h"
@@ -61,7 +63,8 @@ constexpr std::size_t inputCount() {
 // (bench/bench_polecart.cpp).
 template <int Poles, bool Velocities>
 std::uint64_t runLoop(const ann::CompiledNet& model, ann::NetState& state, CartPoleState s, std::uint64_t maxSteps,
-                      double outputScale, int netSteps, ann::InputTiming timing, std::span<double> jiggles) {
+                      double outputScale, int netSteps, ann::InputTiming timing, std::span<double> jiggles,
+                      std::vector<CartPoleState>* trail) {
   constexpr std::size_t kIn = inputCount<Poles, Velocities>();
   std::array<double, kIn> in{};
   double out = 0.0;
@@ -73,6 +76,7 @@ std::uint64_t runLoop(const ann::CompiledNet& model, ann::NetState& state, CartP
     ann::step(model, state, inSpan, outSpan, timing);
     for (int t = 1; t < netSteps; ++t) ann::step(model, state, inSpan, outSpan);
     cartPoleAct<Poles>(s, cartPoleForce(out, outputScale));
+    if (trail) trail->push_back(s);
     if (!cartPoleWithinBounds<Poles>(s)) return k;
     if (k < record) jiggles[k] = jiggleOf(s);
   }
@@ -156,16 +160,16 @@ void PoleBalancingTask::checkNet(const ann::RTNN& net) const {
 
 std::uint64_t PoleBalancingTask::episode(const ann::CompiledNet& model, ann::NetState& state,
                                          const CartPoleState& start, std::uint64_t maxSteps,
-                                         std::span<double> jiggles) const {
+                                         std::span<double> jiggles, std::vector<CartPoleState>* trail) const {
   state.reset(model);
   const double scale = options_.outputScale;
   const int n = options_.netStepsPerAction;
   const ann::InputTiming t = options_.inputTiming;
   if (poles_ == 1)
-    return velocities_ ? runLoop<1, true>(model, state, start, maxSteps, scale, n, t, jiggles)
-                       : runLoop<1, false>(model, state, start, maxSteps, scale, n, t, jiggles);
-  return velocities_ ? runLoop<2, true>(model, state, start, maxSteps, scale, n, t, jiggles)
-                     : runLoop<2, false>(model, state, start, maxSteps, scale, n, t, jiggles);
+    return velocities_ ? runLoop<1, true>(model, state, start, maxSteps, scale, n, t, jiggles, trail)
+                       : runLoop<1, false>(model, state, start, maxSteps, scale, n, t, jiggles, trail);
+  return velocities_ ? runLoop<2, true>(model, state, start, maxSteps, scale, n, t, jiggles, trail)
+                     : runLoop<2, false>(model, state, start, maxSteps, scale, n, t, jiggles, trail);
 }
 
 std::uint64_t PoleBalancingTask::runEpisode(const ann::RTNN& net, const CartPoleState& start, std::uint64_t maxSteps,
@@ -175,6 +179,17 @@ std::uint64_t PoleBalancingTask::runEpisode(const ann::RTNN& net, const CartPole
   const ann::CompiledNet& model = local.compiled();
   ann::NetState state(model);
   return episode(model, state, start, maxSteps, jiggles);
+}
+
+std::vector<CartPoleState> PoleBalancingTask::trajectory(const ann::RTNN& net, std::uint64_t maxSteps) const {
+  checkNet(net);
+  const ann::RTNN local(net);
+  const ann::CompiledNet& model = local.compiled();
+  ann::NetState state(model);
+  std::vector<CartPoleState> trail{startState()};
+  trail.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(maxSteps, 1u << 20)) + 1);
+  episode(model, state, startState(), maxSteps, {}, &trail);
+  return trail;
 }
 
 int PoleBalancingTask::generalizationOf(const ann::CompiledNet& model, ann::NetState& state,
