@@ -7,7 +7,7 @@ include(GNUInstallDirs)
 add_library(swarmsim_sdk INTERFACE)
 target_include_directories(swarmsim_sdk INTERFACE ${PROJECT_SOURCE_DIR}/include)
 
-set(SWARMSIM_CORE_SOURCES config.cpp world.cpp robot_body.cpp sensors.cpp plugin_loader.cpp simulation.cpp)
+set(SWARMSIM_CORE_SOURCES config.cpp world.cpp robot_body.cpp sensors.cpp plugin_loader.cpp simulation.cpp scene_recorder.cpp)
 add_library(swarmsim_core STATIC ${SWARMSIM_CORE_SOURCES})
 target_include_directories(swarmsim_core PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarmsim_core PUBLIC swarmsim_sdk PRIVATE PkgConfig::ODE tinyxml2::tinyxml2 ${CMAKE_DL_LIBS} Threads::Threads)

@@ -2,7 +2,7 @@
 // executable that loads the simulation, which loads the plugins).
 //
 //   swarmsim SCENARIO.xml [--seconds T | --steps N] [--seed S] [--output DIR]
-//            [--trace FILE.csv] [--gui] [--screenshot FILE]
+//            [--trace FILE.csv] [--scene-every K] [--gui] [--screenshot FILE]
 //            [--screenshot-every K DIR] [--rays] [--quiet]
 //
 // Exit codes: 0 success, 2 a user mistake (scenario, flag; message names
@@ -24,6 +24,7 @@
 #include <thread>
 
 #include "annevo/error.h"
+#include "scene_recorder.h"
 #include "sim/simulation.h"
 #ifdef SWARMSIM_HAVE_RENDER
 #include "render.h"
@@ -40,6 +41,7 @@ struct Options {
   std::optional<std::uint64_t> seed;
   std::string output, trace, screenshot;
   std::vector<std::string> screenshotEvery;
+  std::uint64_t sceneEvery = 0;
   bool gui = false, quiet = false, rays = false;
 };
 
@@ -143,6 +145,8 @@ int run(const Options& o) {
     trace.emplace(o.trace);
     trace->write(simulation);
   }
+  std::optional<sim::SceneRecorder> scene;
+  if (o.sceneEvery > 0) scene.emplace(simulation, (fs::path(outputDir) / "scene.jsonl").string(), o.sceneEvery);
 #ifdef SWARMSIM_HAVE_RENDER
   sim::RenderOptions ro;
   ro.showRays = o.rays;
@@ -170,6 +174,7 @@ int run(const Options& o) {
     simulation.step();
     ++done;
     if (trace) trace->write(simulation);
+    if (scene) scene->afterTick(simulation);
 #ifdef SWARMSIM_HAVE_RENDER
     if (every > 0 && done % static_cast<std::uint64_t>(every) == 0) snapshot();
     if (window && done % perFrame == 0) {
@@ -201,6 +206,7 @@ int run(const Options& o) {
     }
 #endif
   if (trace) trace->commit();
+  if (scene) scene->commit(simulation);
   if (!o.quiet)
     std::printf("swarmsim: %llu ticks (%.2f s simulated) in %.2f s, %.0f steps/s, seed %llu, output %s\n",
                 (unsigned long long)done, done * dt, wall, wall > 0 ? done / wall : 0.0, (unsigned long long)seed,
@@ -221,6 +227,10 @@ int main(int argc, char** argv) {
   app.add_option("--seed", o.seed, "Run seed (default: <World seed>)")->check(CLI::NonNegativeNumber);
   app.add_option("--output", o.output, "The run's output folder, handed to plugins (default: runs/DATE-TIME-seedS)");
   app.add_option("--trace", o.trace, "Write every robot's pose each tick as CSV (time,robot,x,y,z,yaw)");
+  app.add_option("--scene-every", o.sceneEvery,
+                 "Record the scene every K ticks into OUTPUT/scene.jsonl, the replay of `annevo report` "
+                 "(docs/report.md)")
+      ->check(CLI::PositiveNumber);
   app.add_flag("--gui", o.gui, "Open a window (orbit camera: drag to rotate, wheel to zoom)");
   app.add_option("--screenshot", o.screenshot, "Write a picture of the final scene (PNG)");
   app.add_option("--screenshot-every", o.screenshotEvery, "Write a picture every K ticks into DIR")->expected(2)->type_name("K DIR");

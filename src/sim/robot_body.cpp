@@ -258,6 +258,7 @@ void RobotBody::appendDrawItems(std::vector<DrawItem>& items) const {
     DrawItem d;
     d.key = reinterpret_cast<std::uintptr_t>(g);
     d.color = color;
+    d.robot = serial_;
     const dReal* p = dGeomGetPosition(g);
     d.position = {p[0], p[1], p[2]};
     toRowMajor(dGeomGetRotation(g), d.rotation);
@@ -280,6 +281,7 @@ void RobotBody::appendDrawItems(std::vector<DrawItem>& items) const {
   // A small marker on top, at the front, so the heading shows in pictures.
   DrawItem front;
   front.key = reinterpret_cast<std::uintptr_t>(chassisGeom_) + 1;
+  front.robot = serial_;
   front.shape = DrawItem::Shape::Box;
   const double top = (model_.boxChassis ? model_.boxSize.z : model_.height) / 2;
   const double fx = model_.halfExtentX() * 0.6;

@@ -349,6 +349,7 @@ void appendGeom(std::vector<DrawItem>& items, dGeomID g, const Color& color) {
   DrawItem d;
   d.key = reinterpret_cast<std::uintptr_t>(g);
   d.color = color;
+  d.object = tagOf(g)->object;
   switch (dGeomGetClass(g)) {
     case dBoxClass: {
       dVector3 s;

@@ -9,7 +9,9 @@ set_target_properties(sim_test_noentry PROPERTIES PREFIX "lib")
 
 file(GLOB SIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(test_sim ${SIM_TEST_SOURCES})
-target_link_libraries(test_sim PRIVATE swarmsim_core GTest::gtest GTest::gtest_main Threads::Threads)
+# report: its scene reader reads what the scene recorder writes (files only, no simulator in it).
+target_link_libraries(test_sim PRIVATE swarmsim_core report GTest::gtest GTest::gtest_main Threads::Threads)
+target_include_directories(test_sim PRIVATE ${PROJECT_SOURCE_DIR}/src/sim)
 add_dependencies(test_sim sim_test_plugin sim_test_noentry)
 target_compile_definitions(test_sim PRIVATE
   ANNEVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ANNEVO_BINARY_DIR="${PROJECT_BINARY_DIR}"
