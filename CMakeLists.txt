@@ -51,6 +51,7 @@ if(ANNEVO_BUILD_SIM)
   add_subdirectory(src/controllers)
   add_subdirectory(src/components)
 endif()
+add_subdirectory(src/report)
 add_subdirectory(src/tools)
 
 if(ANNEVO_BUILD_TESTS)

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Sets up the machine, builds, and runs the main job on the shipped default:
 # one e-puck evolving its food-gathering controller online in swarmsim,
-# headless. Results (CSV logs, best networks as .dot/.png) go to runs/food/.
+# headless. Results (CSV logs, best networks as .dot/.png, the scene of every
+# 10th tick) go to runs/food_gathering/, and the last line is the path of
+# its HTML report (annevo report, docs/report.md).
 #   scripts/run.sh [SCENARIO.xml] [swarmsim flags...]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -10,5 +12,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 scenario=$root/scenarios/food_gathering.xml
 if [ $# -gt 0 ] && [[ "$1" == *.xml ]]; then scenario=$1; shift; fi
 out=$root/runs/$(basename "$scenario" .xml)
-"$root/build/src/sim/swarmsim" "$scenario" --output "$out" "$@"
+"$root/build/src/sim/swarmsim" "$scenario" --output "$out" --scene-every 10 "$@"
 echo "results: $out"
+"$root/build/src/tools/annevo" report "$out" -o "$out/report.html" >/dev/null
+echo "report: $out/report.html"

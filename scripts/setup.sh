@@ -14,6 +14,8 @@ packages=(
   xvfb xauth libgl1-mesa-dri # offscreen rendering without a screen
   libcli11-dev               # command lines
   nlohmann-json3-dev         # JSON output
+  librsvg2-dev               # annevo report --figures: charts as PNG
+  chromium libpng-dev        # the report's browser test (ctest -L browser)
 )
 
 missing=()

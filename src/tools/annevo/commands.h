@@ -11,5 +11,7 @@ namespace annevo::tool {
 void registerNetCommands(CLI::App& app);
 // annevo algorithms|benchmark|experiment (evo_commands.cpp)
 void registerEvoCommands(CLI::App& app);
+// annevo report (report_command.cpp)
+void registerReportCommand(CLI::App& app);
 
 }  // namespace annevo::tool

@@ -395,7 +395,7 @@ void benchmark(BenchmarkOptions& o) {
       if (!r.winner) continue;
       const std::filesystem::path path =
           std::filesystem::path(o.winnersDir) / ("winner-seed-" + std::to_string(r.seed) + ".dot");
-      ann::NNOutput::outputToFile(*r.winner, path.string(), "dot");
+      ann::NNOutput::outputToFile(*r.winner, path.string(), "dot", false, task->neuronNames());
       ++saved;
     }
     std::cout << "saved " << saved << " winner" << (saved == 1 ? "" : "s") << " to " << o.winnersDir << "\n";
@@ -404,6 +404,10 @@ void benchmark(BenchmarkOptions& o) {
     json j = settingJson(s, allParams);
     j["runs"] = runsJson(out.results);
     j["summary"] = summaryJson(sum);
+    // Where the winners are, relative to the JSON's folder (annevo report replays one).
+    if (!o.winnersDir.empty())
+      j["winners"] = std::filesystem::proximate(o.winnersDir, std::filesystem::absolute(o.jsonOut).parent_path())
+                         .generic_string();
     writeText(o.jsonOut, j.dump(2) + "\n");
   }
 }

@@ -1,4 +1,4 @@
-// annevo — command-line tool: networks, algorithms, benchmarks, experiments.
+// annevo — command-line tool: networks, algorithms, benchmarks, experiments, reports.
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   app.set_help_all_flag("--help-all", "Print the help of every command");
   annevo::tool::registerNetCommands(app);
   annevo::tool::registerEvoCommands(app);
+  annevo::tool::registerReportCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,6 +1,6 @@
 // annevo net info|step|prune|render: networks saved as Graphviz .dot files
 // (thesis 5.3.1 NNInput/NNOutput; file format in docs/dot-format.md).
-//   info    counts as one JSON object
+//   info    counts (and the input and output names, if any) as one JSON object
 //   step    reset, then one timestep per --input vector; one output line each
 //   prune   thesis prune(): drop hidden neurons off every input->output path
 //   render  dot layout to PNG, SVG or laid-out dot (format from the extension)
@@ -64,12 +64,15 @@ void addInfo(CLI::App& net) {
   auto path = std::make_shared<std::string>();
   cmd->add_option("NET", *path, "Network file (.dot, docs/dot-format.md)")->required();
   cmd->callback([path] {
-    const ann::RTNN rtnn = ann::NNInput::readFromFile(*path);
+    ann::NeuronNames names;
+    const ann::RTNN rtnn = ann::NNInput::readFromFile(*path, &names);
     nlohmann::ordered_json j;
     j["inputs"] = rtnn.incount();
     j["outputs"] = rtnn.outcount();
     j["hidden"] = rtnn.hiddencount();
     j["links"] = rtnn.linkcount();
+    if (!names.inputs.empty()) j["input_names"] = names.inputs;
+    if (!names.outputs.empty()) j["output_names"] = names.outputs;
     std::cout << j.dump() << "\n";
   });
 }
@@ -115,9 +118,10 @@ void addPrune(CLI::App& net) {
   cmd->add_option("NET", *path, "Network file (.dot)")->required();
   cmd->add_option("-o,--output", *out, "Pruned network file to write (.dot)")->required();
   cmd->callback([path, out] {
-    ann::RTNN rtnn = ann::NNInput::readFromFile(*path);
+    ann::NeuronNames names;
+    ann::RTNN rtnn = ann::NNInput::readFromFile(*path, &names);
     const std::size_t removed = rtnn.prune();
-    ann::NNOutput::outputToFile(rtnn, *out, "dot");
+    ann::NNOutput::outputToFile(rtnn, *out, "dot", false, names);
     nlohmann::ordered_json j;
     j["removed"] = removed;
     j["hidden"] = rtnn.hiddencount();
@@ -139,8 +143,9 @@ void addRender(CLI::App& net) {
     if (!format)
       throw UserError("cannot tell the picture format from the file name (expected an extension .png, .svg or .dot)",
                       *out);
-    const ann::RTNN rtnn = ann::NNInput::readFromFile(*path);
-    ann::NNOutput::outputToFile(rtnn, *out, *format, /*layout=*/true);
+    ann::NeuronNames names;
+    const ann::RTNN rtnn = ann::NNInput::readFromFile(*path, &names);
+    ann::NNOutput::outputToFile(rtnn, *out, *format, /*layout=*/true, names);
   });
 }
 
