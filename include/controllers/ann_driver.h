@@ -37,9 +37,9 @@
 #include <utility>
 #include <vector>
 
-#include "annevo/error.h"
 #include "ann/nn_io.h"
 #include "ann/rtnn.h"
+#include "annevo/error.h"
 #include "sim/robot.h"
 #include "sim/types.h"
 

@@ -44,9 +44,9 @@ struct LineChart {
 
 struct BoxGroup {
   std::string label;
-  std::vector<double> values;  // ours (e.g. evaluations of the solved runs)
+  std::vector<double> values;                                // ours (e.g. evaluations of the solved runs)
   std::optional<double> refMin, refMax, refMean, refMedian;  // the thesis's
-  std::string note;            // under the label, e.g. "28/30 solved"
+  std::string note;                                          // under the label, e.g. "28/30 solved"
 };
 
 struct BoxChart {

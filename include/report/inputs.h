@@ -72,7 +72,7 @@ struct SceneBody {
   double size[3] = {0, 0, 0};
   double color[3] = {0, 0, 0};
   double z = 0.0;
-  std::string name, type;  // robots
+  std::string name, type;           // robots
   std::size_t born = 0;             // first frame
   std::optional<std::size_t> died;  // first frame without it
   struct Pose {

@@ -23,10 +23,10 @@
 namespace report {
 
 struct ReportOptions {
-  std::string input;       // PATH
-  std::string output;      // the HTML file
-  std::string figuresDir;  // "" = no figures
-  std::string winnersDir;  // pole benchmarks: winner-seed-N.dot files ("" = as the JSON says)
+  std::string input;                 // PATH
+  std::string output;                // the HTML file
+  std::string figuresDir;            // "" = no figures
+  std::string winnersDir;            // pole benchmarks: winner-seed-N.dot files ("" = as the JSON says)
   std::uint64_t poleActions = 3000;  // actions of the winner's trajectory to animate (0.02 s each)
 };
 

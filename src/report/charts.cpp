@@ -29,8 +29,8 @@ std::string num(double v) {
 }
 
 struct Axis {
-  double lo = 0, hi = 1;     // data range
-  double from = 0, to = 1;   // pixels
+  double lo = 0, hi = 1;    // data range
+  double from = 0, to = 1;  // pixels
   bool log = false;
   double operator()(double v) const {
     if (log) {
@@ -124,12 +124,23 @@ std::string escapeXml(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -312,7 +323,8 @@ std::string renderSvg(const BoxChart& chart, int width, int height) {
       // Every run as a dot, spread sideways by its rank so equal values stay visible.
       for (std::size_t k = 0; k < v.size(); ++k) {
         const double dx = (static_cast<double>(k % 7) - 3) * boxWidth / 16;
-        s += "<circle cx=\"" + num(ours + dx) + "\" cy=\"" + num(y(v[k])) + "\" r=\"1.8\" fill=\"#333\" fill-opacity=\"0.55\"/>";
+        s += "<circle cx=\"" + num(ours + dx) + "\" cy=\"" + num(y(v[k])) +
+             "\" r=\"1.8\" fill=\"#333\" fill-opacity=\"0.55\"/>";
       }
       s += "\n";
     }

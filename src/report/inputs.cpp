@@ -22,7 +22,8 @@ namespace report {
 namespace {
 
 int lineOf(const std::string& text, std::size_t byte) {
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(std::min(byte, text.size())), '\n'));
+  return 1 + static_cast<int>(std::count(
+                 text.begin(), text.begin() + static_cast<std::ptrdiff_t>(std::min(byte, text.size())), '\n'));
 }
 
 json parseJson(const std::string& text, const std::string& file, int lineOffset = 0) {
@@ -206,7 +207,8 @@ RunFolder readRunFolder(const std::string& dir) {
   RunFolder run;
   run.path = dir;
   run.name = fs::path(dir).lexically_normal().filename().string();
-  if (run.name.empty() || run.name == ".") run.name = fs::absolute(dir).lexically_normal().parent_path().filename().string();
+  if (run.name.empty() || run.name == ".")
+    run.name = fs::absolute(dir).lexically_normal().parent_path().filename().string();
   std::error_code ec;
   for (const fs::path& sub : sortedSubfolders(dir)) {
     if (!fs::exists(sub / "evaluations.csv", ec)) continue;
@@ -351,7 +353,8 @@ BenchmarkFile readBenchmarkFile(const std::string& path) {
       if (r.contains("seed") && r["seed"].is_number_unsigned()) run.seed = r["seed"].get<std::uint64_t>();
       run.solved = r["solved"].get<bool>();
       run.evaluations = r["evaluations"].get<std::uint64_t>();
-      if (r.contains("best_fitness") && r["best_fitness"].is_number()) run.bestFitness = r["best_fitness"].get<double>();
+      if (r.contains("best_fitness") && r["best_fitness"].is_number())
+        run.bestFitness = r["best_fitness"].get<double>();
       row.runs.push_back(run);
     }
   };
@@ -378,7 +381,8 @@ BenchmarkFile readBenchmarkFile(const std::string& path) {
       std::string label;
       if (jr.contains("columns") && jr["columns"].is_object())
         for (const auto& [key, value] : jr["columns"].items())
-          label += (label.empty() ? "" : ", ") + key + "=" + (value.is_string() ? value.get<std::string>() : value.dump());
+          label +=
+              (label.empty() ? "" : ", ") + key + "=" + (value.is_string() ? value.get<std::string>() : value.dump());
       row.label = label.empty() ? "row " + std::to_string(i + 1) : label;
       if (jr.contains("reference") && jr["reference"].is_object()) {
         const json& ref = jr["reference"];

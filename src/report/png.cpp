@@ -45,7 +45,8 @@ std::string svgToPng(const std::string& svg, double scale) {
   std::unique_ptr<cairo_surface_t, Unref> surface(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h));
   std::unique_ptr<cairo_t, Unref> cr(cairo_create(surface.get()));
   const RsvgRectangle viewport{0, 0, static_cast<double>(w), static_cast<double>(h)};
-  if (!rsvg_handle_render_document(handle.get(), cr.get(), &viewport, &error)) fail("librsvg cannot draw the SVG", error);
+  if (!rsvg_handle_render_document(handle.get(), cr.get(), &viewport, &error))
+    fail("librsvg cannot draw the SVG", error);
   std::string png;
   cairo_surface_flush(surface.get());
   if (cairo_surface_write_to_png_stream(surface.get(), appendBytes, &png) != CAIRO_STATUS_SUCCESS)

@@ -37,9 +37,7 @@ struct Page {
   std::vector<Figure> figures;
   json data = json::object();  // for the page's script
 
-  void chart(const std::string& name, const std::string& svg) {
-    figures.push_back({name, svg});
-  }
+  void chart(const std::string& name, const std::string& svg) { figures.push_back({name, svg}); }
 };
 
 std::string figureHtml(const std::string& name, const std::string& svg, const std::string& caption) {
@@ -156,8 +154,9 @@ void runCharts(Page& page, const RunFolder& run) {
   const bool swarm = run.controllers.size() > 1;
   for (const bool overTime : {true, false}) {
     if (overTime && !hasTimes(run)) {
-      html += "<p class=\"note\">The logs have no time column (written by an older swarmsim): fitness over "
-              "simulated time is not shown.</p>\n";
+      html +=
+          "<p class=\"note\">The logs have no time column (written by an older swarmsim): fitness over "
+          "simulated time is not shown.</p>\n";
       continue;
     }
     LineChart chart;
@@ -230,8 +229,8 @@ void runsCharts(Page& page, const std::vector<RunFolder>& runs) {
     std::vector<Curve> curves;
     for (std::size_t i = 0; i < runs.size(); ++i) {
       curves.push_back(swarmMean(runs[i], overTime));
-      chart.series.push_back({runs[i].name, paletteColor(i), Series::Style::Step, 1.2, 0.55, false, curves.back().x,
-                              curves.back().y});
+      chart.series.push_back(
+          {runs[i].name, paletteColor(i), Series::Style::Step, 1.2, 0.55, false, curves.back().x, curves.back().y});
     }
     Series mean{"mean over runs", "#000000", Series::Style::Line, 2.6, 1.0, false, {}, {}};
     Band band{"min-max over runs", "#444444", {}, {}, {}};
@@ -246,8 +245,9 @@ void runsCharts(Page& page, const std::vector<RunFolder>& runs) {
                        "band from the lowest to the highest run.");
   }
   // One table line per run.
-  html += "<table><tr><th>run</th><th>robots</th><th>evaluations</th><th>best fitness</th><th>simulated time "
-          "(s)</th></tr>\n";
+  html +=
+      "<table><tr><th>run</th><th>robots</th><th>evaluations</th><th>best fitness</th><th>simulated time "
+      "(s)</th></tr>\n";
   for (const RunFolder& r : runs) {
     double best = -std::numeric_limits<double>::infinity(), time = 0;
     long long evaluations = 0;
@@ -257,7 +257,8 @@ void runsCharts(Page& page, const std::vector<RunFolder>& runs) {
         if (e.time) time = std::max(time, *e.time);
       }
     html += "<tr>" + cell(r.name) + cell(std::to_string(r.controllers.size()), true) +
-            cell(std::to_string(evaluations), true) + cell(std::isfinite(best) ? annevo::numberText(best, 6) : "-", true) +
+            cell(std::to_string(evaluations), true) +
+            cell(std::isfinite(best) ? annevo::numberText(best, 6) : "-", true) +
             cell(annevo::numberText(time, 6), true) + "</tr>\n";
   }
   html += "</table>\n";
@@ -268,18 +269,21 @@ void networks(Page& page, const RunFolder& run) {
   std::string html;
   for (const ControllerLog& c : run.controllers) {
     if (!c.best) continue;
-    html += "<div class=\"network\"><h3>" + escapeXml(c.name) + " <span class=\"dim\">best.dot: " +
-            std::to_string(c.best->incount()) + " inputs, " + std::to_string(c.best->hiddencount()) + " hidden, " +
-            std::to_string(c.best->outcount()) + " outputs, " + std::to_string(c.best->linkcount()) +
-            " links</span></h3>\n<p class=\"dim\">" + namesList(c.bestNames) + "</p>\n<div class=\"netsvg\">" +
-            networkSvg(*c.best, c.bestNames) + "</div></div>\n";
+    html += "<div class=\"network\"><h3>" + escapeXml(c.name) +
+            " <span class=\"dim\">best.dot: " + std::to_string(c.best->incount()) + " inputs, " +
+            std::to_string(c.best->hiddencount()) + " hidden, " + std::to_string(c.best->outcount()) + " outputs, " +
+            std::to_string(c.best->linkcount()) + " links</span></h3>\n<p class=\"dim\">" + namesList(c.bestNames) +
+            "</p>\n<div class=\"netsvg\">" + networkSvg(*c.best, c.bestNames) + "</div></div>\n";
   }
   if (!html.empty()) page.sections.push_back({"Best networks", "<div class=\"networks\">" + html + "</div>"});
 }
 
 json sceneJson(const Scene& s) {
-  json j = {{"scenario", s.scenario}, {"timeStep", s.timeStep}, {"every", s.every},
-            {"floor", {s.floorWidth, s.floorLength}}, {"times", s.times}};
+  json j = {{"scenario", s.scenario},
+            {"timeStep", s.timeStep},
+            {"every", s.every},
+            {"floor", {s.floorWidth, s.floorLength}},
+            {"times", s.times}};
   json bodies = json::array();
   for (const SceneBody& b : s.bodies) {
     json track = json::array();
@@ -339,8 +343,9 @@ void runPage(Page& page, const RunFolder& run) {
     page.sections.push_back({"Replay", replayHtml(*run.scene, run.name)});
     page.data["scene"] = sceneJson(*run.scene);
   } else {
-    page.sections.push_back({"Replay", "<p class=\"note\">No scene.jsonl in this run folder: run swarmsim with "
-                                       "<code>--scene-every K</code> to record one.</p>"});
+    page.sections.push_back({"Replay",
+                             "<p class=\"note\">No scene.jsonl in this run folder: run swarmsim with "
+                             "<code>--scene-every K</code> to record one.</p>"});
   }
   networks(page, run);
 }
@@ -348,9 +353,11 @@ void runPage(Page& page, const RunFolder& run) {
 void manifestSection(Page& page, const nlohmann::json& manifest) {
   std::string html = "<table>";
   for (const auto& [key, value] : manifest.items())
-    if (value.is_primitive()) html += "<tr><th>" + escapeXml(key) + "</th>" + cell(value.is_string() ? value.get<std::string>() : value.dump()) + "</tr>";
-  html += "</table>\n<details><summary>manifest.json</summary><pre>" + escapeXml(manifest.dump(2)) +
-          "</pre></details>\n";
+    if (value.is_primitive())
+      html += "<tr><th>" + escapeXml(key) + "</th>" +
+              cell(value.is_string() ? value.get<std::string>() : value.dump()) + "</tr>";
+  html +=
+      "</table>\n<details><summary>manifest.json</summary><pre>" + escapeXml(manifest.dump(2)) + "</pre></details>\n";
   page.sections.push_back({"Manifest", html});
 }
 
@@ -371,7 +378,8 @@ void benchmarkCharts(Page& page, const BenchmarkFile& file) {
   for (const BenchmarkRow& row : file.rows)
     anyReference = anyReference || row.reference.mean || row.reference.min || row.reference.max;
   html += "<table><tr><th>row</th><th>solved</th><th>min</th><th>median</th><th>mean</th><th>max</th>";
-  if (anyReference) html += "<th>thesis min</th><th>thesis median</th><th>thesis mean</th><th>thesis max</th><th>mean/thesis</th>";
+  if (anyReference)
+    html += "<th>thesis min</th><th>thesis median</th><th>thesis mean</th><th>thesis max</th><th>mean/thesis</th>";
   html += "</tr>\n";
   BoxChart box;
   box.title = "Evaluations to solve" + std::string(file.rows.size() > 1 ? " per row" : "");
@@ -461,16 +469,18 @@ tasks::TaskOptions taskOptionsOf(const json& s, const std::string& file) {
 void poleReplay(Page& page, const BenchmarkFile& file, const ReportOptions& options) {
   if (file.experiment || file.rows.size() != 1) return;
   const BenchmarkRow& row = file.rows.front();
-  const std::string task = row.setting.contains("task") && row.setting["task"].is_string() ? row.setting["task"].get<std::string>() : "";
+  const std::string task =
+      row.setting.contains("task") && row.setting["task"].is_string() ? row.setting["task"].get<std::string>() : "";
   if (task != "spv" && task != "spnv" && task != "dpv" && task != "dpnv") return;
   std::string dir = options.winnersDir;
   if (dir.empty() && row.setting.contains("winners") && row.setting["winners"].is_string())
     dir = (fs::path(file.file).parent_path() / row.setting["winners"].get<std::string>()).string();
   std::string html;
   if (dir.empty()) {
-    page.sections.push_back({"Replay", "<p class=\"note\">No winners to replay: run the benchmark with "
-                                       "<code>--save-winners DIR</code>, or give <code>annevo report --winners "
-                                       "DIR</code>.</p>"});
+    page.sections.push_back({"Replay",
+                             "<p class=\"note\">No winners to replay: run the benchmark with "
+                             "<code>--save-winners DIR</code>, or give <code>annevo report --winners "
+                             "DIR</code>.</p>"});
     return;
   }
   // The solved run with the fewest evaluations whose winner was saved.
@@ -517,7 +527,10 @@ void poleReplay(Page& page, const BenchmarkFile& file, const ReportOptions& opti
   }
   chart.series = {x, t1};
   if (pole->poles() == 2) chart.series.push_back(t2);
-  page.data["pole"] = {{"poles", pole->poles()}, {"dt", 0.02}, {"frames", frames}, {"track", 2.4},
+  page.data["pole"] = {{"poles", pole->poles()},
+                       {"dt", 0.02},
+                       {"frames", frames},
+                       {"track", 2.4},
                        {"lengths", {2 * tasks::CartPole::kPole1HalfLength, 2 * tasks::CartPole::kPole2HalfLength}}};
   const std::string svg = renderSvg(chart);
   page.chart("pole_trajectory", svg);
@@ -526,13 +539,14 @@ void poleReplay(Page& page, const BenchmarkFile& file, const ReportOptions& opti
           ") re-simulated from the standard start with the task's settings: the first " +
           std::to_string(states.size() - 1) + " actions (" + annevo::numberText(0.02 * (states.size() - 1), 4) +
           " s). " + namesList(names) + ".</p>\n";
-  html += "<div class=\"player\" id=\"pole\"><canvas id=\"pole-canvas\" width=\"760\" height=\"320\"></canvas>\n"
-          "<div class=\"controls\"><button id=\"pole-play\" type=\"button\">Play</button>\n"
-          "<label>speed <select id=\"pole-speed\"><option value=\"0.25\">0.25x</option><option value=\"1\" "
-          "selected>1x</option><option value=\"4\">4x</option><option value=\"20\">20x</option></select></label>\n"
-          "<input id=\"pole-scrub\" type=\"range\" min=\"0\" max=\"" +
-          std::to_string(states.size() - 1) +
-          "\" value=\"0\" step=\"1\">\n<span id=\"pole-time\" class=\"clock\"></span></div></div>\n";
+  html +=
+      "<div class=\"player\" id=\"pole\"><canvas id=\"pole-canvas\" width=\"760\" height=\"320\"></canvas>\n"
+      "<div class=\"controls\"><button id=\"pole-play\" type=\"button\">Play</button>\n"
+      "<label>speed <select id=\"pole-speed\"><option value=\"0.25\">0.25x</option><option value=\"1\" "
+      "selected>1x</option><option value=\"4\">4x</option><option value=\"20\">20x</option></select></label>\n"
+      "<input id=\"pole-scrub\" type=\"range\" min=\"0\" max=\"" +
+      std::to_string(states.size() - 1) +
+      "\" value=\"0\" step=\"1\">\n<span id=\"pole-time\" class=\"clock\"></span></div></div>\n";
   html += figureHtml("pole_trajectory", svg, "Cart position and pole angles of the animated episode.");
   html += "<div class=\"network\"><h3>The winner's network</h3><div class=\"netsvg\">" + networkSvg(net, names) +
           "</div></div>\n";
@@ -545,7 +559,8 @@ void benchmarkPage(Page& page, const BenchmarkFile& file, const ReportOptions& o
   for (const BenchmarkRow& r : file.rows) runs += r.runs.size();
   page.subtitle = escapeXml(file.file) + " — " + (file.experiment ? "annevo experiment, " : "annevo benchmark, ") +
                   std::to_string(file.rows.size()) + " row" + (file.rows.size() == 1 ? "" : "s") + ", " +
-                  std::to_string(runs) + " runs" + (file.complete ? "" : " (incomplete: the experiment was interrupted)") +
+                  std::to_string(runs) + " runs" +
+                  (file.complete ? "" : " (incomplete: the experiment was interrupted)") +
                   (file.source.empty() ? "" : "<br>" + escapeXml(file.source));
   benchmarkCharts(page, file);
   poleReplay(page, file, options);
@@ -555,15 +570,16 @@ void benchmarkPage(Page& page, const BenchmarkFile& file, const ReportOptions& o
 
 // JSON inside <script>: "</" would end the element.
 std::string scriptSafe(std::string text) {
-  for (std::size_t at = text.find("</"); at != std::string::npos; at = text.find("</", at + 3)) text.insert(at + 1, "\\");
+  for (std::size_t at = text.find("</"); at != std::string::npos; at = text.find("</", at + 3))
+    text.insert(at + 1, "\\");
   return text;
 }
 
 std::string renderPage(const Page& page) {
-  std::string html = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
-                     escapeXml(page.title) + "</title>\n<meta name=\"generator\" content=\"annevo report\">\n<style>\n" +
-                     std::string(assets::kReportCss) + "</style>\n</head>\n<body>\n<header><h1>" +
-                     escapeXml(page.title) + "</h1><p>" + page.subtitle + "</p><nav>";
+  std::string html =
+      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + escapeXml(page.title) +
+      "</title>\n<meta name=\"generator\" content=\"annevo report\">\n<style>\n" + std::string(assets::kReportCss) +
+      "</style>\n</head>\n<body>\n<header><h1>" + escapeXml(page.title) + "</h1><p>" + page.subtitle + "</p><nav>";
   for (const auto& [heading, body] : page.sections) {
     std::string id = heading;
     std::replace(id.begin(), id.end(), ' ', '-');
@@ -601,9 +617,10 @@ Report buildReport(const ReportOptions& options) {
       std::sort(subs.begin(), subs.end());
       for (const fs::path& p : subs) runs.push_back(readRunFolder(p.string()));
       if (runs.empty())
-        throw UserError("neither a swarmsim run folder (controller folders with evaluations.csv, scene.jsonl) nor a "
-                        "folder of such runs",
-                        in);
+        throw UserError(
+            "neither a swarmsim run folder (controller folders with evaluations.csv, scene.jsonl) nor a "
+            "folder of such runs",
+            in);
       if (runs.size() == 1) {
         runPage(page, runs.front());
       } else {

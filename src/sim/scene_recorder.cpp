@@ -44,9 +44,12 @@ std::string jsonString(const std::string& text) {
 
 const char* shapeName(DrawItem::Shape s) {
   switch (s) {
-    case DrawItem::Shape::Box: return "box";
-    case DrawItem::Shape::Cylinder: return "cylinder";
-    case DrawItem::Shape::Sphere: return "sphere";
+    case DrawItem::Shape::Box:
+      return "box";
+    case DrawItem::Shape::Cylinder:
+      return "cylinder";
+    case DrawItem::Shape::Sphere:
+      return "sphere";
   }
   return "box";
 }
@@ -54,9 +57,7 @@ const char* shapeName(DrawItem::Shape s) {
 // Heading about +z of a row-major rotation (body x axis in world x, y).
 double yawOf(const double r[9]) { return std::atan2(r[3], r[0]); }
 
-std::string poseText(double x, double y, double yaw) {
-  return fixed(x, 5) + "," + fixed(y, 5) + "," + fixed(yaw, 4);
-}
+std::string poseText(double x, double y, double yaw) { return fixed(x, 5) + "," + fixed(y, 5) + "," + fixed(yaw, 4); }
 
 std::string bodyJson(int id, const char* kind, const DrawItem& d, const std::string& pose) {
   std::string j = "{\"id\":" + std::to_string(id) + ",\"kind\":\"" + kind + "\",\"shape\":\"" + shapeName(d.shape) +
@@ -127,9 +128,8 @@ void SceneRecorder::frame(Simulation& simulation) {
       // A world body's key is its geom's address: with the shape and size in
       // the key, a new body at a reused address is not taken for the old one.
       const std::string key = d.object >= 0 ? "o" + std::to_string(d.object)
-                                            : "k" + std::to_string(d.key) + shapeName(d.shape) +
-                                                  fixed(d.size.x, 5) + "," + fixed(d.size.y, 5) + "," +
-                                                  fixed(d.size.z, 5);
+                                            : "k" + std::to_string(d.key) + shapeName(d.shape) + fixed(d.size.x, 5) +
+                                                  "," + fixed(d.size.y, 5) + "," + fixed(d.size.z, 5);
       visit(key, d.object >= 0 ? "object" : "world", d, poseText(d.position.x, d.position.y, yawOf(d.rotation)), "");
       continue;
     }

@@ -159,8 +159,8 @@ void PoleBalancingTask::checkNet(const ann::RTNN& net) const {
 }
 
 std::uint64_t PoleBalancingTask::episode(const ann::CompiledNet& model, ann::NetState& state,
-                                         const CartPoleState& start, std::uint64_t maxSteps,
-                                         std::span<double> jiggles, std::vector<CartPoleState>* trail) const {
+                                         const CartPoleState& start, std::uint64_t maxSteps, std::span<double> jiggles,
+                                         std::vector<CartPoleState>* trail) const {
   state.reset(model);
   const double scale = options_.outputScale;
   const int n = options_.netStepsPerAction;

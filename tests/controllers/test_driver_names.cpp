@@ -32,9 +32,8 @@ std::vector<std::string> inputNames(const sim::ParamMap& p) {
 }  // namespace
 
 TEST(DriverNames, EverySensorValueFoodSectorAndTheBiasInInputOrder) {
-  const ann::NeuronNames n = DriverConfig::fromParams({{"inputs", "ir,food,bias"}, {"food.sectors", "3"}}, robot(),
-                                                      errors())
-                                 .neuronNames();
+  const ann::NeuronNames n =
+      DriverConfig::fromParams({{"inputs", "ir,food,bias"}, {"food.sectors", "3"}}, robot(), errors()).neuronNames();
   EXPECT_EQ(n.inputs, (std::vector<std::string>{"ir0", "ir1", "ir2", "ir3", "ir4", "ir5", "ir6", "ir7", "food.left",
                                                 "food.centre", "food.right", "bias"}));
   EXPECT_EQ(n.outputs, (std::vector<std::string>{"wheel.left", "wheel.right"}));

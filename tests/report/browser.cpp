@@ -54,10 +54,23 @@ Browser::Browser(const std::string& workDir, int width, int height) {
     for (int fd = 5; fd < 256; ++fd) ::close(fd);
     const std::string userData = "--user-data-dir=" + profile;
     const std::string size = "--window-size=" + std::to_string(width) + "," + std::to_string(height);
-    const char* argv[] = {kChromium, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
-                          "--no-first-run", "--disable-background-networking", "--disable-component-update",
-                          "--disable-sync", "--disable-extensions", "--hide-scrollbars", "--mute-audio",
-                          "--remote-debugging-pipe", userData.c_str(), size.c_str(), "about:blank", nullptr};
+    const char* argv[] = {kChromium,
+                          "--headless",
+                          "--no-sandbox",
+                          "--disable-gpu",
+                          "--disable-quic",
+                          "--no-first-run",
+                          "--disable-background-networking",
+                          "--disable-component-update",
+                          "--disable-sync",
+                          "--disable-extensions",
+                          "--hide-scrollbars",
+                          "--mute-audio",
+                          "--remote-debugging-pipe",
+                          userData.c_str(),
+                          size.c_str(),
+                          "about:blank",
+                          nullptr};
     ::execv(kChromium, const_cast<char* const*>(argv));
     ::_exit(127);
   }
@@ -67,8 +80,7 @@ Browser::Browser(const std::string& workDir, int width, int height) {
   fromBrowser_ = answers[0];
   // The page: a new target, attached with a flat session.
   const json target = call("Target.createTarget", {{"url", "about:blank"}}, false);
-  const json attached =
-      call("Target.attachToTarget", {{"targetId", target.at("targetId")}, {"flatten", true}}, false);
+  const json attached = call("Target.attachToTarget", {{"targetId", target.at("targetId")}, {"flatten", true}}, false);
   session_ = attached.at("sessionId");
   call("Runtime.enable");
   call("Log.enable");
@@ -199,10 +211,10 @@ std::string Browser::screenshot() {
 }
 
 std::string Browser::screenshot(double x, double y, double w, double h) {
-  const json r = call("Page.captureScreenshot",
-                      {{"format", "png"},
-                       {"captureBeyondViewport", true},
-                       {"clip", {{"x", x}, {"y", y}, {"width", w}, {"height", h}, {"scale", 1}}}});
+  const json r =
+      call("Page.captureScreenshot", {{"format", "png"},
+                                      {"captureBeyondViewport", true},
+                                      {"clip", {{"x", x}, {"y", y}, {"width", w}, {"height", h}, {"scale", 1}}}});
   return base64Decode(r.at("data").get<std::string>());
 }
 

@@ -39,8 +39,7 @@ class Browser {
   const std::vector<std::string>& errors() const { return errors_; }
 
  private:
-  nlohmann::json call(const std::string& method, nlohmann::json params = nlohmann::json::object(),
-                      bool session = true);
+  nlohmann::json call(const std::string& method, nlohmann::json params = nlohmann::json::object(), bool session = true);
   nlohmann::json readMessage(std::chrono::steady_clock::time_point deadline);
   void handleEvent(const nlohmann::json& event);
 

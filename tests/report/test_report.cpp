@@ -49,10 +49,16 @@ std::size_t count(const std::string& text, const std::string& what) {
 fs::path runFolder(const fs::path& dir, double scale = 1.0) {
   write(dir / "forager/evaluations.csv",
         "robot,evaluation,generation,phase,fitness,neurons,links,time\n"
-        "r0,1,0,evolution," + std::to_string(0.5 * scale) + ",4,3,20\n"
-        "r0,2,0,evolution," + std::to_string(1.5 * scale) + ",4,3,40\n"
-        "r0,3,1,evolution," + std::to_string(1.0 * scale) + ",5,4,60\n"
-        "r0,4,1,reevaluation,1.4,4,3,80\n");
+        "r0,1,0,evolution," +
+            std::to_string(0.5 * scale) +
+            ",4,3,20\n"
+            "r0,2,0,evolution," +
+            std::to_string(1.5 * scale) +
+            ",4,3,40\n"
+            "r0,3,1,evolution," +
+            std::to_string(1.0 * scale) +
+            ",5,4,60\n"
+            "r0,4,1,reevaluation,1.4,4,3,80\n");
   write(dir / "forager/generations.csv",
         "robot,generation,evaluations,best,mean,median,bestSoFar,time\nr0,0,2,1.5,1,1,1.5,40\n");
   ann::RTNN net(2, 2);
@@ -60,8 +66,9 @@ fs::path runFolder(const fs::path& dir, double scale = 1.0) {
   net.addLink(1, 3, -0.5);
   ann::NNOutput::outputToFile(net, (dir / "forager/best.dot").string(), "dot", false,
                               {{"ir0", "bias"}, {"wheel.left", "wheel.right"}});
-  write(dir / "scene.jsonl",
-        R"({"format":"annevo-scene","version":1,"scenario":"t.xml","time_step":0.01,"every":10,"seed":3,"floor":{"width":0.8,"length":0.8}}
+  write(
+      dir / "scene.jsonl",
+      R"({"format":"annevo-scene","version":1,"scenario":"t.xml","time_step":0.01,"every":10,"seed":3,"floor":{"width":0.8,"length":0.8}}
 {"tick":0,"t":0,"add":[{"id":0,"kind":"robot","shape":"cylinder","size":[0.0375,0.0375,0.045],"color":[0.2,0.6,0.3],"z":0.03,"pose":[0,0,0],"name":"r0","type":"epuck"},{"id":1,"kind":"object","shape":"sphere","size":[0.015,0.015,0.015],"color":[0.5,0,0.5],"z":0.015,"pose":[0.1,0,0]}]}
 {"tick":10,"t":0.1,"move":[[0,0.05,0,0]]}
 {"tick":20,"t":0.2,"remove":[1],"move":[[0,0.1,0,0]]}
@@ -107,7 +114,8 @@ TEST(Report, RunFolderPageHoldsChartsNetworkReplayAndScriptInline) {
   // The same bytes every time (two runs of the command; Graphviz numbers its
   // SVG ids per process).
   for (const char* name : {"a.html", "b.html"})
-    EXPECT_EQ(runAnnevo("report " + dir.string() + " -o " + (dir.parent_path() / name).string(), dir.parent_path()).first, 0);
+    EXPECT_EQ(
+        runAnnevo("report " + dir.string() + " -o " + (dir.parent_path() / name).string(), dir.parent_path()).first, 0);
   EXPECT_EQ(slurp(dir.parent_path() / "a.html"), slurp(dir.parent_path() / "b.html"));
 }
 
@@ -164,8 +172,10 @@ TEST(Report, FiguresAreWrittenAsSvgAndPng) {
     EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
     // Twice the SVG's size (760 x 360): width and height in the IHDR chunk.
     auto be32 = [&](std::size_t at) {
-      return (unsigned(static_cast<unsigned char>(png[at])) << 24) | (unsigned(static_cast<unsigned char>(png[at + 1])) << 16) |
-             (unsigned(static_cast<unsigned char>(png[at + 2])) << 8) | unsigned(static_cast<unsigned char>(png[at + 3]));
+      return (unsigned(static_cast<unsigned char>(png[at])) << 24) |
+             (unsigned(static_cast<unsigned char>(png[at + 1])) << 16) |
+             (unsigned(static_cast<unsigned char>(png[at + 2])) << 8) |
+             unsigned(static_cast<unsigned char>(png[at + 3]));
     };
     EXPECT_EQ(be32(16), 1520u);
     EXPECT_EQ(be32(20), 720u);
@@ -183,8 +193,9 @@ TEST(ReportCommand, BadInputIsAUserErrorAndWritesNothing) {
   runFolder(dir / "corrupt-csv");
   write(dir / "corrupt-csv/forager/evaluations.csv", "robot,evaluation,generation,phase,fitness\nr0,1,0,evolution\n");
   runFolder(dir / "corrupt-scene");
-  write(dir / "corrupt-scene/scene.jsonl", "{\"format\":\"annevo-scene\",\"version\":1,\"time_step\":0.01,\"every\":1,"
-                                           "\"floor\":{\"width\":1,\"length\":1}}\n{\"t\":0,\"add\":[{\"id\":0}]}\n");
+  write(dir / "corrupt-scene/scene.jsonl",
+        "{\"format\":\"annevo-scene\",\"version\":1,\"time_step\":0.01,\"every\":1,"
+        "\"floor\":{\"width\":1,\"length\":1}}\n{\"t\":0,\"add\":[{\"id\":0}]}\n");
   write(dir / "broken.json", "{\"rows\": [ {\"setting\": }\n");
   write(dir / "other.json", "{\"hello\": 1}\n");
   struct Case {

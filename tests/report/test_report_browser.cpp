@@ -35,13 +35,9 @@ fs::path shots() {
   return dir;
 }
 
-void run(const std::string& command) {
-  ASSERT_EQ(std::system((command + " > /dev/null").c_str()), 0) << command;
-}
+void run(const std::string& command) { ASSERT_EQ(std::system((command + " > /dev/null").c_str()), 0) << command; }
 
-void save(const fs::path& path, const std::string& bytes) {
-  std::ofstream(path, std::ios::binary) << bytes;
-}
+void save(const fs::path& path, const std::string& bytes) { std::ofstream(path, std::ios::binary) << bytes; }
 
 // Opens the report, waits for its script, and checks the whole page's picture.
 void openAndCheck(Browser& browser, const fs::path& html, const std::string& shotName) {
@@ -99,8 +95,9 @@ TEST(ReportInBrowser, SwarmsimRunShowsChartsNetworksAndAReplayThatMoves) {
   const json before = browser.evaluate("window.annevoReport.replay.robotPixel('r0')");
   const json frame = browser.evaluate("window.annevoReport.replay.frame");
   const json drawn = browser.evaluate("window.annevoReport.replay.drawn");
-  browser.evaluate("document.getElementById('replay-speed').value = '100'; "
-                   "document.getElementById('replay-play').click()");
+  browser.evaluate(
+      "document.getElementById('replay-speed').value = '100'; "
+      "document.getElementById('replay-play').click()");
   ASSERT_TRUE(browser.waitFor("window.annevoReport.replay.drawn >= " + drawn.dump() +
                                   " + 5 && window.annevoReport.replay.frame > " + frame.dump() + " + 5",
                               std::chrono::seconds(20)));
@@ -116,7 +113,8 @@ TEST(ReportInBrowser, SwarmsimRunShowsChartsNetworksAndAReplayThatMoves) {
     browser.evaluate("window.annevoReport.replay.seek(" + eaten["died"].dump() + " - 1)");
     EXPECT_EQ(browser.evaluate("window.annevoReport.replay.objectsDrawn().includes(" + eaten["id"].dump() + ")"), true);
     browser.evaluate("window.annevoReport.replay.seek(" + eaten["died"].dump() + ")");
-    EXPECT_EQ(browser.evaluate("window.annevoReport.replay.objectsDrawn().includes(" + eaten["id"].dump() + ")"), false);
+    EXPECT_EQ(browser.evaluate("window.annevoReport.replay.objectsDrawn().includes(" + eaten["id"].dump() + ")"),
+              false);
   }
   browser.evaluate("window.annevoReport.replay.seek(Math.floor(window.annevoReport.replay.frames * 0.6))");
   sectionShot(browser, "replay", "swarm-replay");
@@ -136,14 +134,14 @@ TEST(ReportInBrowser, PoleBenchmarkAnimatesTheWinnersCartAndPoles) {
   Browser browser(dir.string(), 1280, 900);
   openAndCheck(browser, dir / "report.html", "pole");
   EXPECT_EQ(browser.evaluate("window.annevoReport.charts"), 3);  // box, solved fraction, trajectory
-  EXPECT_EQ(browser.evaluate("document.querySelector('#pole').parentElement.textContent.includes('theta2_dot')"),
-            true);
+  EXPECT_EQ(browser.evaluate("document.querySelector('#pole').parentElement.textContent.includes('theta2_dot')"), true);
   const json before = browser.evaluate("window.annevoReport.pole.cartPixel()");
   browser.evaluate("document.getElementById('pole-speed').value = '20'; document.getElementById('pole-play').click()");
   ASSERT_TRUE(browser.waitFor("window.annevoReport.pole.frame > 100", std::chrono::seconds(20)));
   browser.evaluate("window.annevoReport.pole.pause()");
   const json after = browser.evaluate("window.annevoReport.pole.cartPixel()");
-  EXPECT_NE(after["x"], before["x"]) << "the cart was drawn at the same place after " << "100 actions";
+  EXPECT_NE(after["x"], before["x"]) << "the cart was drawn at the same place after "
+                                     << "100 actions";
   sectionShot(browser, "pole", "pole-replay");
   expectNoConsoleErrors(browser);
 }

@@ -85,9 +85,9 @@ TEST(SceneRecorder, ReadsBackWithArenaRobotAndObjectLifetimes) {
   EXPECT_EQ(robot->track.size(), 11u);  // it moves every frame
   EXPECT_GT(robot->track.back().x, 0.02);
   ASSERT_NE(food, nullptr);
-  EXPECT_EQ(food->born, 3u);                               // first seen at tick 30
+  EXPECT_EQ(food->born, 3u);                             // first seen at tick 30
   EXPECT_EQ(food->died, std::optional<std::size_t>(7));  // gone at tick 70
-  EXPECT_EQ(food->track.size(), 1u);                       // static: written once
+  EXPECT_EQ(food->track.size(), 1u);                     // static: written once
   // A seeded run writes the same bytes again.
   EXPECT_EQ(record(dir / "again.jsonl"), text);
 }

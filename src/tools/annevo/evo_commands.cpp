@@ -406,8 +406,8 @@ void benchmark(BenchmarkOptions& o) {
     j["summary"] = summaryJson(sum);
     // Where the winners are, relative to the JSON's folder (annevo report replays one).
     if (!o.winnersDir.empty())
-      j["winners"] = std::filesystem::proximate(o.winnersDir, std::filesystem::absolute(o.jsonOut).parent_path())
-                         .generic_string();
+      j["winners"] =
+          std::filesystem::proximate(o.winnersDir, std::filesystem::absolute(o.jsonOut).parent_path()).generic_string();
     writeText(o.jsonOut, j.dump(2) + "\n");
   }
 }
