@@ -42,8 +42,10 @@ struct DrawItem {
   Color color;
   Vec3 position;
   double rotation[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // row-major, body axes as columns
-  std::int64_t object = -1;                          // plugin object id (GameManager::addObject), -1 for other bodies
-  int robot = -1;  // serial of the robot it belongs to (chassis first), -1 for world bodies
+  // The plugin object id (GameManager::addObject), -1 for other bodies; the
+  // serial of the robot it belongs to (chassis first), -1 for world bodies.
+  std::int64_t object = -1;
+  int robot = -1;
 };
 
 // The latest ray of a ray sensor (for drawing sensor rays).

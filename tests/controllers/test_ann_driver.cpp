@@ -2,6 +2,7 @@
 // exact affine maps of the scenario's parameters, with per-kind defaults.
 #include <gtest/gtest.h>
 
+#include "ann/nn_io.h"
 #include "controllers/ann_driver.h"
 #include "fake_robot.h"
 
@@ -122,4 +123,40 @@ TEST(AnnDriver, BadMapsAreUserErrorsNamingTheParameter) {
   fails({{"food.color", "purple-ish"}}, "food.color");
   fails({{"inputs", "food"}, {"food.camera", "ir"}}, "camera");
   fails({{"inputTiming", "later"}}, "inputTiming");
+}
+
+namespace {
+
+// DriverConfig::neuronNames (src/controllers/driver_names.cpp): every network
+// input and output named by the sensor value or wheel it is wired to, in the
+// driver's input order - the names RobotController saves in best.dot.
+std::vector<std::string> inputNames(const sim::ParamMap& p) {
+  return DriverConfig::fromParams(p, robot(), errors()).neuronNames().inputs;
+}
+
+}  // namespace
+
+TEST(DriverNames, EverySensorValueFoodSectorAndTheBiasInInputOrder) {
+  const ann::NeuronNames n =
+      DriverConfig::fromParams({{"inputs", "ir,food,bias"}, {"food.sectors", "3"}}, robot(), errors()).neuronNames();
+  EXPECT_EQ(n.inputs, (std::vector<std::string>{"ir0", "ir1", "ir2", "ir3", "ir4", "ir5", "ir6", "ir7", "food.left",
+                                                "food.centre", "food.right", "bias"}));
+  EXPECT_EQ(n.outputs, (std::vector<std::string>{"wheel.left", "wheel.right"}));
+  EXPECT_EQ(inputNames({}), (std::vector<std::string>{"ir0", "ir1", "ir2", "ir3", "ir4", "ir5", "ir6", "ir7", "bias"}));
+  EXPECT_EQ(inputNames({{"inputs", "ir:3,ground:1,food"}}), (std::vector<std::string>{"ir3", "ground1", "food"}));
+  EXPECT_EQ(inputNames({{"inputs", "food"}, {"food.sectors", "2"}}),
+            (std::vector<std::string>{"food.left", "food.right"}));
+  EXPECT_EQ(inputNames({{"inputs", "food"}, {"food.sectors", "5"}}),
+            (std::vector<std::string>{"food0", "food1", "food2", "food3", "food4"}));
+}
+
+// A value listed twice still gets names a .dot file can hold (each once).
+TEST(DriverNames, RepeatedGroupsGetUniqueNamesThatSaveAndReadBack) {
+  const DriverConfig c = DriverConfig::fromParams({{"inputs", "ir:3,ir:3,bias"}}, robot(), errors());
+  const ann::NeuronNames n = c.neuronNames();
+  EXPECT_EQ(n.inputs, (std::vector<std::string>{"ir3", "ir3#2", "bias"}));
+  const ann::RTNN net(c.inputCount(), DriverConfig::kOutputs);
+  ann::NeuronNames back;
+  ann::NNInput::readFromString(ann::NNOutput::toDot(net, n), "names.dot", &back);
+  EXPECT_EQ(back, n);
 }
