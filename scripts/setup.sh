@@ -19,6 +19,8 @@ packages=(
   # qemu-system-arm, newlib's semihosting start-up)
   gcc-aarch64-linux-gnu libc6-dev-arm64-cross qemu-user
   gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
+  librsvg2-dev               # annevo report --figures: charts as PNG
+  chromium libpng-dev        # the report's browser test (ctest -L browser)
 )
 
 missing=()

@@ -19,6 +19,7 @@ annevo_test_folder(tasks tasks)
 annevo_test_folder(tools rtnn)
 # The exported C (annevo net export), compiled with the system's C compilers.
 annevo_test_folder(export rtnn)
+add_subdirectory(report)
 if(ANNEVO_BUILD_SIM)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
     add_subdirectory(sim)

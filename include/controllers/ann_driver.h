@@ -40,6 +40,7 @@
 #include <utility>
 #include <vector>
 
+#include "ann/nn_io.h"
 #include "ann/rtnn.h"
 #include "annevo/params.h"
 #include "sim/robot.h"
@@ -76,6 +77,13 @@ struct DriverConfig {
 
   std::size_t inputCount() const;
   static constexpr std::size_t kOutputs = 2;
+
+  // What each network input and output stands for, in order: "ir0".."ir7"
+  // for a whole sensor, "ir3" for NAME:3, "bias", "food" (one sector) or
+  // "food.left", "food.centre", "food.right" (food0.. beyond three sectors);
+  // "wheel.left", "wheel.right". The names saved in .dot files and drawn in
+  // pictures (driver_names.cpp; each unique and a valid ann neuron name).
+  ann::NeuronNames neuronNames() const;
 
   // The driver's parameters for a robot whose wheels turn at most
   // `maxWheelSpeed` (output.scale's default), with input groups (name, default

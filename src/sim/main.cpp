@@ -2,7 +2,7 @@
 // executable that loads the simulation, which loads the plugins).
 //
 //   swarmsim SCENARIO.xml [--seconds T | --steps N] [--seed S] [--output DIR]
-//            [--trace FILE.csv] [--gui] [--screenshot FILE]
+//            [--trace FILE.csv] [--scene-every K] [--gui] [--screenshot FILE]
 //            [--screenshot-every K DIR] [--rays] [--quiet]
 //
 // Exit codes: 0 success, 2 a user mistake (scenario, flag; message names
@@ -27,6 +27,7 @@
 #include "annevo/params.h"
 #include "cli.h"
 #include "simulation.h"
+#include "scene_recorder.h"
 #ifdef SWARMSIM_HAVE_RENDER
 #include "render.h"
 #endif
@@ -45,6 +46,7 @@ struct Options {
   std::optional<std::uint64_t> seed;
   std::string output, trace, screenshot;
   std::vector<std::string> screenshotEvery;
+  std::uint64_t sceneEvery = 0;
   bool gui = false, quiet = false, rays = false;
 };
 
@@ -178,6 +180,8 @@ int run(const Options& o) {
     trace.emplace(o.trace);
     trace->write(simulation);
   }
+  std::optional<sim::SceneRecorder> scene;
+  if (o.sceneEvery > 0) scene.emplace(simulation, (fs::path(outputDir) / "scene.jsonl").string(), o.sceneEvery);
 #ifdef SWARMSIM_HAVE_RENDER
   sim::RenderOptions ro;
   ro.showRays = o.rays;
@@ -205,6 +209,7 @@ int run(const Options& o) {
     simulation.step();
     ++done;
     if (trace) trace->write(simulation);
+    if (scene) scene->afterTick(simulation);
 #ifdef SWARMSIM_HAVE_RENDER
     if (every > 0 && done % static_cast<std::uint64_t>(every) == 0) snapshot();
     if (window && done % perFrame == 0) {
@@ -237,6 +242,7 @@ int run(const Options& o) {
     }
 #endif
   if (trace) trace->commit();
+  if (scene) scene->commit(simulation);
   if (!o.quiet)
     std::printf("swarmsim: %llu ticks (%.2f s simulated) in %.2f s, %.0f steps/s, seed %llu, output %s\n",
                 (unsigned long long)done, done * dt, wall, wall > 0 ? done / wall : 0.0, (unsigned long long)seed,
@@ -255,7 +261,10 @@ int main(int argc, char** argv) {
   annevo::cli::Flags numbers(
       app, {ParamSpec::real("seconds", 60, 0, kMaxSeconds, "simulated seconds to run (default: <World duration>)"),
             ParamSpec::integer("steps", 0, 0, kMaxSteps, "ticks to run"),
-            ParamSpec::seed("seed", 1, "run seed (default: <World seed>)")});
+            ParamSpec::seed("seed", 1, "run seed (default: <World seed>)"),
+            ParamSpec::integer("scene_every", 0, 1, 1000000000,
+                               "record the scene every K ticks into OUTPUT/scene.jsonl, the replay of `annevo report` "
+                               "(docs/report.md)")});
   numbers.option("seconds")->excludes(numbers.option("steps"));
   app.add_option("--output", o.output, "The run's output folder, handed to plugins (default: runs/DATE-TIME-seedS)");
   app.add_option("--trace", o.trace, "Write every robot's pose each tick as CSV (time,robot,x,y,z,yaw)");
@@ -276,6 +285,7 @@ int main(int argc, char** argv) {
     if (n.wasGiven("seconds")) o.seconds = n.getDouble("seconds");
     if (n.wasGiven("steps")) o.steps = n.getInt("steps");
     if (n.wasGiven("seed")) o.seed = n.getSeed("seed");
+    if (n.wasGiven("scene_every")) o.sceneEvery = static_cast<std::uint64_t>(n.getInt("scene_every"));
     return run(o);
   });
 }

@@ -202,12 +202,19 @@ void benchmark(const BenchmarkCommand& o) {
       if (!r.winner) continue;
       const std::filesystem::path path =
           std::filesystem::path(o.winnersDir) / ("winner-seed-" + std::to_string(r.seed) + ".dot");
-      ann::NNOutput::outputToFile(*r.winner, path.string(), "dot");
+      ann::NNOutput::outputToFile(*r.winner, path.string(), "dot", false, b.task->neuronNames());
       ++saved;
     }
     std::cout << "saved " << saved << " winner" << (saved == 1 ? "" : "s") << " to " << o.winnersDir << "\n";
   }
-  if (!o.jsonOut.empty()) writeText(o.jsonOut, tasks::benchmarkJson(b, results).dump(2) + "\n");
+  if (!o.jsonOut.empty()) {
+    json j = tasks::benchmarkJson(b, results);
+    // Where the winners are, relative to the JSON's folder (annevo report replays one).
+    if (!o.winnersDir.empty())
+      j["winners"] =
+          std::filesystem::proximate(o.winnersDir, std::filesystem::absolute(o.jsonOut).parent_path()).generic_string();
+    writeText(o.jsonOut, j.dump(2) + "\n");
+  }
 }
 
 // --- annevo experiment ------------------------------------------------------------

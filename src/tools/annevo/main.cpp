@@ -1,4 +1,4 @@
-// annevo — command-line tool: networks, algorithms, benchmarks, experiments.
+// annevo — command-line tool: networks, algorithms, benchmarks, experiments, reports.
 #include "cli.h"
 #include "commands.h"
 
@@ -8,5 +8,6 @@ int main(int argc, char** argv) {
   app.set_help_all_flag("--help-all", "Print the help of every command");
   annevo::tool::registerNetCommands(app);
   annevo::tool::registerEvoCommands(app);
+  annevo::tool::registerReportCommand(app);
   return annevo::cli::runMain("annevo", app, argc, argv);
 }
