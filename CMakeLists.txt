@@ -31,6 +31,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(GVC REQUIRED IMPORTED_TARGET libgvc libcgraph)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # CMA-ES (src/evo/cmaes.cpp)
 
 if(ANNEVO_BUILD_SIM)
   pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)

@@ -21,6 +21,7 @@ packages=(
   gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
   librsvg2-dev               # annevo report --figures: charts as PNG
   chromium libpng-dev        # the report's browser test (ctest -L browser)
+  libeigen3-dev              # CMA-ES linear algebra (evo)
 )
 
 missing=()

@@ -53,6 +53,12 @@ struct CommonConfig {
   // The declarations of PopulationSize, HiddenActivation, OutputActivation.
   static std::vector<ParamSpec> specs(long long defaultPopulation = 250);
   static CommonConfig from(const ParamSet& params);
+  // This config with another population size (algorithms that derive it).
+  CommonConfig withPopulation(std::size_t size) const {
+    CommonConfig c = *this;
+    c.populationSize = size;
+    return c;
+  }
 };
 
 class AbstractEvolutionAlgorithm {

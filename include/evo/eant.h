@@ -32,6 +32,7 @@
 #include "annevo/params.h"
 #include "annevo/rng.h"
 #include "evo/algorithm.h"
+#include "evo/cmaes.h"
 #include "evo/factory.h"
 
 namespace evo {
@@ -190,6 +191,12 @@ class Genome {
   // Adds a new hidden node gene as first child of node `id`, with an input
   // gene for each input with probability `inputProbability` (at least one).
   bool addSubnetToNode(int id, annevo::Rng& rng, double inputProbability, double learningRate);
+  // The weights of the genes that imply a connection (every gene but the
+  // output node genes, whose weight acts on nothing), in gene order: the
+  // parameters CMA-ES exploitation tunes (EANT2, Siebel & Sommer 2007).
+  std::vector<double> connectionWeights() const;
+  // Sets them (as many values as connectionWeights() returns).
+  void setConnectionWeights(std::span<const double> weights);
   // thesis mutatedClone(parametric): a copy mutated parametrically or structurally.
   Genome mutatedClone(bool parametric, annevo::Rng& rng, double epsilon, const StructuralConfig& structural) const;
 
@@ -208,6 +215,15 @@ class Genome {
   std::vector<std::size_t> nodePos_;  // [nodes] position of node gene id in genes_
 };
 
+// How an exploitation generation makes offspring (docs/eant.md).
+//   ES:    the thesis's self-adaptive mutation (equations 4.10-4.14).
+//   CmaEs: EANT2's (Siebel & Sommer 2007): at the start of each exploitation
+//          phase each of the best mu structures gets a CMA-ES over its
+//          connection weights (mean = its weights, sigma = CmaStepSize,
+//          lambda offspring per generation); the offspring's fitnesses are
+//          told to their CMA-ES; the strategies end with the phase.
+enum class Exploitation : std::uint8_t { ES, CmaEs };
+
 // Parameters of EANT (thesis table 6.2 names; docs/eant.md).
 struct EantConfig {
   int M = 80;       // a structure younger than M generations survives exploration
@@ -222,6 +238,8 @@ struct EantConfig {
   InitMethod initMethod = InitMethod::Grow;
   int initialDepth = 1;
   std::size_t populationSize = 230;  // mu * lambda + 30 unless given (thesis 6.1.1)
+  Exploitation exploitation = Exploitation::ES;
+  double cmaStepSize = 0.5;  // CMA-ES exploitation: sigma_0 of every strategy
 
   // Empty if consistent, else which field is wrong and why.
   std::string validate() const;
@@ -237,6 +255,9 @@ struct Member {
   double fitness = 0.0;
   bool evaluated = false;
   std::size_t age = 0;  // generations since this member's structure was created
+  // CMA-ES exploitation: the strategy and candidate this offspring is (-1: none).
+  int strategy = -1;
+  int candidate = -1;
 };
 
 // All genomes of a run (thesis 5.3.2 EANT::Population).
@@ -259,10 +280,19 @@ class Population {
   std::vector<std::size_t> ranking() const;  // member indices by fitness, best first
   void exploit(annevo::Rng& rng);
   void explore(annevo::Rng& rng);
+  // CMA-ES exploitation: tells the strategies their offspring's fitnesses,
+  // starts them at a phase's first generation, and asks lambda offspring of each.
+  std::vector<Member> cmaOffspring(const std::vector<std::size_t>& order, annevo::Rng& rng);
 
   EantConfig config_;
   std::vector<Member> members_;
   std::size_t generation_ = 0;
+  struct Strategy {
+    Genome structure;  // the parent whose weights the strategy tunes
+    std::size_t age;
+    CmaEs cma;
+  };
+  std::vector<Strategy> strategies_;  // CMA-ES exploitation, this phase
 };
 
 }  // namespace EANT

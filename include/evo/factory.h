@@ -1,7 +1,8 @@
 // evo::EvolutionAlgorithmFactory — algorithms by name plus their parameters
 // (thesis 5.3.3: RobotController asks the factory for its algorithm).
 //
-// Names: random-search, gnarl-classic, gnarl-island, eant, neat, one-neat.
+// Names: random-search, gnarl-classic, gnarl-island, eant, neat, one-neat,
+// cma-es, cosyne.
 // Each algorithm declares its parameters (ParamSpec) with the thesis's
 // defaults. The way in (docs/evolution-framework.md):
 //  1. the entry point (a scenario's <Controller>, --param flags, an experiment
@@ -79,5 +80,7 @@ AlgorithmInfo gnarlIslandInfo();
 AlgorithmInfo eantInfo();
 AlgorithmInfo neatInfo();
 AlgorithmInfo oneNeatInfo();
+AlgorithmInfo cmaNeuroEsInfo();
+AlgorithmInfo cosyneInfo();
 
 }  // namespace evo

@@ -46,6 +46,11 @@ std::vector<ParamSpec> EantConfig::specs() {
   specs.push_back(ParamSpec::choice("InitMethod", "grow", {"grow", "full"}, "initialisation method (thesis 4.4.2)"));
   specs.push_back(ParamSpec::integer("InitialDepth", 1, 1, 1000,
                                      "maximum (grow) or exact (full) depth of the initial hidden nodes"));
+  specs.push_back(ParamSpec::choice("Exploitation", "es", {"es", "cma-es"},
+                                    "parametric exploitation: the thesis's self-adaptive ES (eq. 4.10-4.14) or "
+                                    "CMA-ES per structure (EANT2, Siebel & Sommer 2007)"));
+  specs.push_back(ParamSpec::real("CmaStepSize", 0.5, 1e-12, 1e6,
+                                  "Exploitation = cma-es: initial step size sigma of each structure's CMA-ES"));
   return specs;
 }
 
@@ -62,6 +67,8 @@ EantConfig EantConfig::from(const ParamSet& params) {
   c.hiddenNodesAtStart = static_cast<int>(params.getInt("HiddenNodesAtStart"));
   c.initMethod = params.getString("InitMethod") == "full" ? InitMethod::Full : InitMethod::Grow;
   c.initialDepth = static_cast<int>(params.getInt("InitialDepth"));
+  c.exploitation = params.getString("Exploitation") == "cma-es" ? Exploitation::CmaEs : Exploitation::ES;
+  c.cmaStepSize = params.getDouble("CmaStepSize");
   c.populationSize = params.wasGiven("PopulationSize")
                          ? static_cast<std::size_t>(params.getInt("PopulationSize"))
                          : static_cast<std::size_t>(c.mu) * static_cast<std::size_t>(c.lambda) + 30;
@@ -156,6 +163,21 @@ void Population::exploit(annevo::Rng& rng) {
   // The best mu create lambda offspring each by parametric mutation; the
   // offspring keep their parent's structure age.
   const std::vector<std::size_t> order = ranking();
+  if (config_.exploitation == Exploitation::CmaEs) {
+    std::vector<Member> offspring = cmaOffspring(order, rng);
+    const std::size_t survivors = config_.populationSize > offspring.size()
+                                      ? std::min(config_.populationSize - offspring.size(), order.size())
+                                      : 0;
+    std::vector<Member> next;
+    next.reserve(survivors + offspring.size());
+    for (std::size_t k = 0; k < survivors; ++k) {
+      next.push_back(members_[order[k]]);
+      next.back().strategy = next.back().candidate = -1;
+    }
+    for (Member& m : offspring) next.push_back(std::move(m));
+    members_ = std::move(next);
+    return;
+  }
   const std::size_t parents = std::min<std::size_t>(static_cast<std::size_t>(config_.mu), order.size());
   const std::size_t offspring = parents * static_cast<std::size_t>(config_.lambda);
   const std::size_t survivors =
@@ -173,7 +195,50 @@ void Population::exploit(annevo::Rng& rng) {
   members_ = std::move(next);
 }
 
+std::vector<Member> Population::cmaOffspring(const std::vector<std::size_t>& order, annevo::Rng& rng) {
+  // 1. Tell every strategy the fitnesses of the offspring it asked for
+  //    (all of them are still members: offspring are never cut before
+  //    they are evaluated).
+  for (std::size_t s = 0; s < strategies_.size(); ++s) {
+    std::vector<double> cost(strategies_[s].cma.lambda(), 0.0);
+    for (const Member& m : members_)
+      if (m.strategy == static_cast<int>(s)) cost[static_cast<std::size_t>(m.candidate)] = -m.fitness;
+    strategies_[s].cma.tell(cost);
+    ++strategies_[s].age;  // as every member's, once per generation
+  }
+  // 2. A phase's first generation: one strategy for each of the best mu.
+  if (strategies_.empty()) {
+    const std::size_t parents = std::min<std::size_t>(static_cast<std::size_t>(config_.mu), order.size());
+    CmaEsSettings settings;
+    settings.lambda = static_cast<std::size_t>(std::max(2, config_.lambda));
+    for (std::size_t p = 0; p < parents; ++p) {
+      const Member& parent = members_[order[p]];
+      std::vector<double> weights = parent.genome.connectionWeights();
+      if (weights.empty()) continue;  // nothing to tune (no connection at all)
+      strategies_.push_back(
+          Strategy{parent.genome, parent.age, CmaEs(std::move(weights), config_.cmaStepSize, settings)});
+    }
+  }
+  // 3. lambda offspring per strategy, with the parent's structure age.
+  std::vector<Member> offspring;
+  for (std::size_t s = 0; s < strategies_.size(); ++s) {
+    Strategy& strategy = strategies_[s];
+    strategy.cma.ask(rng);
+    for (std::size_t k = 0; k < strategy.cma.lambda(); ++k) {
+      Member child{strategy.structure, 0.0, false, strategy.age};
+      child.genome.setConnectionWeights(strategy.cma.candidate(k));
+      child.strategy = static_cast<int>(s);
+      child.candidate = static_cast<int>(k);
+      offspring.push_back(std::move(child));
+    }
+  }
+  return offspring;
+}
+
 void Population::explore(annevo::Rng& rng) {
+  // The exploitation phase is over: its strategies end with it.
+  strategies_.clear();
+  for (Member& m : members_) m.strategy = m.candidate = -1;
   // The best half plus the remaining members younger than M generations are
   // selected; each selected member adds one structurally mutated clone.
   const std::vector<std::size_t> order = ranking();
@@ -195,15 +260,8 @@ void Population::explore(annevo::Rng& rng) {
 
 // --- Eant ------------------------------------------------------------------------
 
-namespace {
-CommonConfig withPopulation(CommonConfig common, std::size_t populationSize) {
-  common.populationSize = populationSize;
-  return common;
-}
-}  // namespace
-
 Eant::Eant(Problem problem, CommonConfig common, EANT::EantConfig config, std::uint64_t seed)
-    : AbstractEvolutionAlgorithm(problem, withPopulation(common, config.populationSize), seed), config_(config) {}
+    : AbstractEvolutionAlgorithm(problem, common.withPopulation(config.populationSize), seed), config_(config) {}
 
 void Eant::doInit() {
   population_.emplace(problem(), config_, rng());

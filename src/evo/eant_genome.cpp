@@ -585,6 +585,27 @@ std::size_t Genome::structuralMutation(annevo::Rng& rng, const StructuralConfig&
   return applied;
 }
 
+std::vector<double> Genome::connectionWeights() const {
+  std::vector<double> w;
+  w.reserve(genes_.size());
+  for (const AnyGene& gene : genes_) {
+    const auto* node = std::get_if<NodeGene>(&gene);
+    if (!(node && node->nType == NodeType::Output)) w.push_back(base(gene).weight);
+  }
+  return w;
+}
+
+void Genome::setConnectionWeights(std::span<const double> weights) {
+  std::size_t k = 0;
+  for (AnyGene& gene : genes_) {
+    const auto* node = std::get_if<NodeGene>(&gene);
+    if (node && node->nType == NodeType::Output) continue;
+    assert(k < weights.size());
+    base(gene).weight = weights[k++];
+  }
+  assert(k == weights.size());
+}
+
 Genome Genome::mutatedClone(bool parametric, annevo::Rng& rng, double epsilon,
                             const StructuralConfig& structural) const {
   Genome g = *this;

@@ -21,7 +21,14 @@ std::unique_ptr<AbstractEvolutionAlgorithm> AlgorithmSetup::make(std::uint64_t s
 const std::vector<AlgorithmInfo>& EvolutionAlgorithmFactory::algorithms() {
   // One line per algorithm, in the order `annevo algorithms` lists them.
   static const std::vector<AlgorithmInfo> all = {
-      randomSearchInfo(), gnarlClassicInfo(), gnarlIslandInfo(), neatInfo(), oneNeatInfo(), eantInfo(),
+      randomSearchInfo(),
+      gnarlClassicInfo(),
+      gnarlIslandInfo(),
+      neatInfo(),
+      oneNeatInfo(),
+      eantInfo(),
+      cmaNeuroEsInfo(),
+      cosyneInfo(),
   };
   return all;
 }

@@ -207,6 +207,52 @@ TEST(Eant, OnlineAndBatchInterfacesAgree) {
   }
 }
 
+// Exploitation = cma-es (EANT2): each of the best mu structures gets its own
+// CMA-ES for the exploitation phase; lambda candidates each per generation,
+// all of the parent's structure; the best survive; the phase tunes them.
+TEST(Eant, CmaEsExploitationTunesEachParentsStructureWithItsOwnStrategy) {
+  auto alg = make({{"Exploitation", "cma-es"}, {"mu", "2"}, {"lambda", "4"}, {"PopulationSize", "12"}, {"N", "10"}}, 8);
+  const auto& eant = dynamic_cast<const evo::Eant&>(*alg);
+  double best = -1e300;
+  for (int g = 0; g < 9; ++g) {
+    std::vector<ann::RTNN> nets = alg->ask();
+    EXPECT_EQ(nets.size(), g == 0 ? 12u : 8u) << "generation " << g << ": mu x lambda candidates";
+    std::vector<double> f;
+    for (const ann::RTNN& n : nets) f.push_back(fitnessOf(n));
+    alg->tell(f);
+    double popBest = -1e300;
+    std::set<int> strategies;
+    for (const auto& m : eant.population().members()) {
+      if (m.evaluated) popBest = std::max(popBest, m.fitness);
+      if (m.strategy >= 0) strategies.insert(m.strategy);
+    }
+    EXPECT_EQ(strategies, (std::set<int>{0, 1})) << "the next generation's candidates come from the two strategies";
+    EXPECT_GE(popBest, best);
+    best = popBest;
+  }
+  EXPECT_GT(best, -1e-3);  // the target ExploitationKeepsTheBestAndGrowsNoStructure sets the ES
+}
+
+TEST(Eant, CmaEsExploitationGivesTheSameRunOnlineAndInBatches) {
+  const evo::ParamMap params{{"Exploitation", "cma-es"}, {"N", "3"}, {"mu", "2"}, {"lambda", "3"}};
+  auto batch = make(params, 7);
+  auto online = make(params, 7);
+  std::vector<ann::RTNN> seen;
+  for (int g = 0; g < 7; ++g) {
+    std::vector<ann::RTNN> nets = batch->ask();
+    std::vector<double> f;
+    for (const ann::RTNN& n : nets) f.push_back(fitnessOf(n));
+    batch->tell(f);
+    seen.insert(seen.end(), nets.begin(), nets.end());
+  }
+  double last = 0.0;
+  for (const ann::RTNN& expected : seen) {
+    const ann::RTNN& got = online->nextRtnn(last);
+    ASSERT_TRUE(got.sameNetwork(expected));
+    last = fitnessOf(got);
+  }
+}
+
 TEST(Eant, SolvesTheSinglePoleWithVelocitiesEveryTime) {
   tasks::TaskOptions options;
   const auto task = tasks::makeTask("spv", options);

@@ -17,12 +17,23 @@ struct Golden {
   bool solved;
   std::uint64_t evaluations;
   std::size_t generations;
+  annevo::ParamMap params = {};  // defaults but these
 };
 
+// The spv task maps the output linearly to the force: algorithms whose
+// default output is a sigmoid (in [0, 1], for the literature's force mapping)
+// run with the output activations named.
 const std::map<std::string, Golden>& goldens() {
   static const std::map<std::string, Golden> g = {
-      {"eant", {true, 677, 3}}, {"gnarl-classic", {true, 881, 6}}, {"gnarl-island", {true, 1108, 4}},
-      {"neat", {true, 344, 2}}, {"one-neat", {true, 752, 3}},      {"random-search", {true, 24, 0}},
+      {"eant", {true, 677, 3}},
+      {"gnarl-classic", {true, 881, 6}},
+      {"gnarl-island", {true, 1108, 4}},
+      // The thesis-era defaults (NEAT's own are the paper's sigmoid units).
+      {"neat", {true, 344, 2, {{"HiddenActivation", "linear"}, {"OutputActivation", "linear"}, {"WeightScale", "1"}}}},
+      {"one-neat", {true, 752, 3}},
+      {"random-search", {true, 24, 0}},
+      {"cma-es", {true, 168, 15, {{"OutputActivation", "tanh"}}}},
+      {"cosyne", {true, 250, 5, {{"OutputActivation", "tanh"}}}},
   };
   return g;
 }
@@ -37,7 +48,7 @@ TEST(Golden, EveryAlgorithmHasAPinnedRun) {
 TEST(Golden, OneSinglePoleRunPerAlgorithmIsUnchanged) {
   const auto task = tasks::makeTask("spv", {});
   for (const auto& [name, golden] : goldens()) {
-    const tasks::RunResult r = testutil::runOnce(*task, name, {}, /*seed=*/1, /*maxEvaluations=*/20000);
+    const tasks::RunResult r = testutil::runOnce(*task, name, golden.params, /*seed=*/1, /*maxEvaluations=*/20000);
     // On purpose only: the new value is in the message.
     const std::string now = "now {" + std::string(r.solved ? "true" : "false") + ", " + std::to_string(r.evaluations) +
                             ", " + std::to_string(r.generations) + "}";

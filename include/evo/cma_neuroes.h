@@ -1,0 +1,59 @@
+// evo::CmaNeuroEs — `cma-es`: CMA-ES over every weight and threshold of a
+// fixed fully recurrent network (Igel 2003, "Neuroevolution for
+// reinforcement learning using evolution strategies"; Heidrich-Meisner &
+// Igel 2009 call it CMA-NeuroES). docs/cma-es.md.
+//
+// 1. The network is RecurrentShape (evo/recurrent_shape.h): H hidden units
+//    and the outputs, fully recurrent, every parameter a coordinate of x.
+// 2. IPOP-CMA-ES (evo/cmaes.h) minimises -fitness: a batch is one
+//    generation's lambda candidates, built into RTNNs in sampling order.
+// 3. A run starts at x = 0 (or uniformly within +-InitialMeanRange) with
+//    sigma = InitialStepSize; each restart doubles lambda.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "evo/algorithm.h"
+#include "evo/cmaes.h"
+#include "evo/factory.h"
+#include "evo/recurrent_shape.h"
+
+namespace evo {
+
+struct CmaNeuroEsConfig {
+  RecurrentShapeConfig shape;
+  std::size_t lambda = 0;    // PopulationSize of the first run; 0: 4 + floor(3 ln n)
+  double sigma0 = 1.0;       // InitialStepSize
+  double meanRange = 0.0;    // InitialMeanRange
+  std::size_t restarts = 9;  // Restarts
+  double minSigma = 0.0;     // MinStepSize
+
+  static std::vector<ParamSpec> specs();
+  static CmaNeuroEsConfig from(const ParamSet& params);
+  IpopSettings ipop() const;
+};
+
+class CmaNeuroEs final : public AbstractEvolutionAlgorithm {
+ public:
+  CmaNeuroEs(Problem problem, CommonConfig common, CmaNeuroEsConfig config, std::uint64_t seed);
+
+  std::string name() const override { return "cma-es"; }
+  const CmaNeuroEsConfig& config() const { return config_; }
+  const RecurrentShape& shape() const { return shape_; }
+  const IpopCmaEs& strategy() const { return *ipop_; }
+
+ protected:
+  void doInit() override;
+  std::vector<ann::RTNN> doAsk() override;
+  bool doTell(std::span<const double> fitness) override;
+
+ private:
+  CmaNeuroEsConfig config_;
+  RecurrentShape shape_;
+  std::optional<IpopCmaEs> ipop_;
+};
+
+}  // namespace evo

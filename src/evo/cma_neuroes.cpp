@@ -1,0 +1,78 @@
+// cma-es: CMA-ES on the weights of a fixed recurrent net (include/evo/cma_neuroes.h).
+#include "evo/cma_neuroes.h"
+
+#include <memory>
+
+namespace evo {
+
+std::vector<ParamSpec> CmaNeuroEsConfig::specs() {
+  std::vector<ParamSpec> s = recurrentShapeSpecs(
+      0, 0, "lambda, candidates per generation of the first run; 0: 4 + floor(3 ln n), n parameters", 1);
+  s.push_back(ParamSpec::real("InitialStepSize", 1.0, 1e-12, 1e6, "sigma_0 of every run (Hansen 2016)"));
+  s.push_back(ParamSpec::real("InitialMeanRange", 0.0, 0.0, 1e6,
+                              "a run starts at x uniform in [-r, r] per parameter (0: at x = 0)"));
+  s.push_back(ParamSpec::integer("Restarts", 9, 0, 100,
+                                 "IPOP restarts with doubled lambda when a run stops (Auger & Hansen 2005)"));
+  s.push_back(ParamSpec::real("MinStepSize", 0.0, 0.0, 1e6, "sigma is kept at least this (0: no bound)"));
+  return s;
+}
+
+CmaNeuroEsConfig CmaNeuroEsConfig::from(const ParamSet& params) {
+  CmaNeuroEsConfig c;
+  c.shape = RecurrentShapeConfig::from(params);
+  c.lambda = static_cast<std::size_t>(params.getInt("PopulationSize"));
+  c.sigma0 = params.getDouble("InitialStepSize");
+  c.meanRange = params.getDouble("InitialMeanRange");
+  c.restarts = static_cast<std::size_t>(params.getInt("Restarts"));
+  c.minSigma = params.getDouble("MinStepSize");
+  if (c.lambda == 1)
+    throw annevo::UserError("algorithm cma-es: PopulationSize = 1: expected 0 (default) or at least 2");
+  return c;
+}
+
+IpopSettings CmaNeuroEsConfig::ipop() const {
+  IpopSettings s;
+  s.sigma0 = sigma0;
+  s.range = meanRange;
+  s.restarts = restarts;
+  s.cma.lambda = lambda;
+  s.cma.minSigma = minSigma;
+  return s;
+}
+
+CmaNeuroEs::CmaNeuroEs(Problem problem, CommonConfig common, CmaNeuroEsConfig config, std::uint64_t seed)
+    : AbstractEvolutionAlgorithm(problem, common, seed),
+      config_(config),
+      shape_(problem, config.shape, common.hiddenActivation, common.outputActivation) {}
+
+void CmaNeuroEs::doInit() { ipop_.emplace(std::vector<double>(shape_.parameters(), 0.0), config_.ipop(), rng()); }
+
+std::vector<ann::RTNN> CmaNeuroEs::doAsk() {
+  ipop_->ask(rng());
+  std::vector<ann::RTNN> nets;
+  nets.reserve(ipop_->lambda());
+  for (std::size_t k = 0; k < ipop_->lambda(); ++k) nets.push_back(shape_.build(ipop_->candidate(k)));
+  return nets;
+}
+
+bool CmaNeuroEs::doTell(std::span<const double> fitness) {
+  std::vector<double> cost(fitness.size());
+  for (std::size_t k = 0; k < fitness.size(); ++k) cost[k] = -fitness[k];
+  ipop_->tell(cost, rng());
+  return true;
+}
+
+AlgorithmInfo cmaNeuroEsInfo() {
+  AlgorithmInfo info;
+  info.name = "cma-es";
+  info.description = "CMA-ES (IPOP restarts) on every weight and threshold of a fully recurrent net (Igel 2003)";
+  info.params = CmaNeuroEsConfig::specs();
+  info.configure = [](const Problem& problem, const ParamSet& params) -> AlgorithmMaker {
+    const CommonConfig common = CommonConfig::from(params);
+    const CmaNeuroEsConfig config = CmaNeuroEsConfig::from(params);
+    return [=](std::uint64_t seed) { return std::make_unique<CmaNeuroEs>(problem, common, config, seed); };
+  };
+  return info;
+}
+
+}  // namespace evo

@@ -1,0 +1,295 @@
+// CMA-ES and IPOP-CMA-ES (include/evo/cmaes.h): Hansen's tutorial (2016),
+// table 1 for the defaults, appendix B.3 for the termination criteria.
+#include "evo/cmaes.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+namespace evo {
+
+std::string_view toString(CmaEsStop stop) {
+  switch (stop) {
+    case CmaEsStop::None:
+      return "none";
+    case CmaEsStop::TolFun:
+      return "tolfun";
+    case CmaEsStop::TolX:
+      return "tolx";
+    case CmaEsStop::EqualFunValues:
+      return "equalfunvals";
+    case CmaEsStop::ConditionCov:
+      return "conditioncov";
+    case CmaEsStop::NoEffectAxis:
+      return "noeffectaxis";
+    case CmaEsStop::NoEffectCoord:
+      return "noeffectcoord";
+    case CmaEsStop::TolUpSigma:
+      return "tolupsigma";
+  }
+  return "?";
+}
+
+struct CmaEs::State {
+  using Vector = Eigen::VectorXd;
+  using Matrix = Eigen::MatrixXd;
+
+  // Strategy parameters (tutorial table 1), fixed for the run.
+  std::size_t n = 0, lambda = 0, mu = 0;
+  Vector weights;  // [mu] positive, sum 1
+  double muEff = 0, cSigma = 0, dSigma = 0, cC = 0, c1 = 0, cMu = 0, chiN = 0;
+  CmaEsSettings settings;
+
+  // Dynamic state.
+  Vector mean;  // [n] m
+  double sigma = 0;
+  double sigma0 = 0;
+  Vector pSigma;    // [n] conjugate evolution path
+  Vector pC;        // [n] evolution path
+  Matrix C;         // [n x n] covariance
+  Matrix B;         // [n x n] eigenvectors of C (columns)
+  Vector D;         // [n] square roots of the eigenvalues of C
+  Matrix invSqrtC;  // [n x n] B D^-1 B^T
+  std::uint64_t evaluations = 0;
+  std::uint64_t eigenAt = 0;  // evaluations at the last decomposition
+  std::size_t generation = 0;
+
+  // The last ask(): y_k (columns) and x_k (rows of a row-major copy).
+  Matrix y;               // [n x lambda]
+  std::vector<double> x;  // [lambda * n]
+  bool asked = false;
+
+  // Termination bookkeeping.
+  std::deque<double> bestHistory;  // best cost of each recent generation
+  std::deque<bool> equalHistory;   // best equal to k-th best, recent generations
+  CmaEsStop stop = CmaEsStop::None;
+  double bestCost = std::numeric_limits<double>::infinity();
+  std::vector<double> best;
+
+  std::size_t historyLength() const {
+    return 10 + static_cast<std::size_t>(std::ceil(30.0 * static_cast<double>(n) / static_cast<double>(lambda)));
+  }
+
+  void decompose() {
+    // Enforce symmetry, then C = B D^2 B^T.
+    Matrix sym = C.triangularView<Eigen::Upper>();
+    sym.triangularView<Eigen::StrictlyLower>() = sym.transpose();
+    C = sym;
+    Eigen::SelfAdjointEigenSolver<Matrix> eig(C);
+    Vector values = eig.eigenvalues().cwiseMax(std::numeric_limits<double>::min());
+    B = eig.eigenvectors();
+    D = values.cwiseSqrt();
+    invSqrtC = B * D.cwiseInverse().asDiagonal() * B.transpose();
+    eigenAt = evaluations;
+  }
+
+  CmaEsStop checkStop(const std::vector<double>& sortedCosts) const {
+    const double worst = sortedCosts.back(), first = sortedCosts.front();
+    // TolFun: this generation's costs and the recent bests within tolFun.
+    if (bestHistory.size() >= historyLength()) {
+      const auto [lo, hi] = std::minmax_element(bestHistory.begin(), bestHistory.end());
+      const double range = std::max({*hi, worst}) - std::min({*lo, first});
+      if (range < settings.tolFun) return CmaEsStop::TolFun;
+    }
+    // EqualFunValues: best equal to the k-th best in more than a third of the
+    // recent generations.
+    if (equalHistory.size() >= historyLength()) {
+      const auto equal = std::count(equalHistory.begin(), equalHistory.end(), true);
+      if (3 * static_cast<std::size_t>(equal) > equalHistory.size()) return CmaEsStop::EqualFunValues;
+    }
+    // TolX.
+    bool small = true;
+    for (std::size_t i = 0; i < n && small; ++i)
+      small = sigma * std::sqrt(C(i, i)) < settings.tolX && sigma * std::abs(pC(i)) < settings.tolX;
+    if (small) return CmaEsStop::TolX;
+    // ConditionCov.
+    const double dMax = D.maxCoeff(), dMin = D.minCoeff();
+    if (dMax * dMax > settings.maxCondition * dMin * dMin) return CmaEsStop::ConditionCov;
+    // NoEffectAxis: axis generation mod n.
+    const std::size_t axis = generation % n;
+    if (((mean + 0.1 * sigma * D(axis) * B.col(axis)).array() == mean.array()).all()) return CmaEsStop::NoEffectAxis;
+    // NoEffectCoord.
+    for (std::size_t i = 0; i < n; ++i)
+      if (mean(i) + 0.2 * sigma * std::sqrt(C(i, i)) == mean(i)) return CmaEsStop::NoEffectCoord;
+    // TolUpSigma.
+    if (sigma > 1e20 * sigma0 * dMax) return CmaEsStop::TolUpSigma;
+    return CmaEsStop::None;
+  }
+};
+
+CmaEs::CmaEs(std::vector<double> mean, double sigma, const CmaEsSettings& settings) : s_(std::make_unique<State>()) {
+  if (mean.empty()) throw std::invalid_argument("CmaEs: dimension 0");
+  if (!(sigma > 0.0) || !std::isfinite(sigma)) throw std::invalid_argument("CmaEs: sigma must be > 0");
+  State& s = *s_;
+  s.settings = settings;
+  s.n = mean.size();
+  const double n = static_cast<double>(s.n);
+  s.lambda = settings.lambda > 0 ? settings.lambda : 4 + static_cast<std::size_t>(std::floor(3.0 * std::log(n)));
+  if (s.lambda < 2) throw std::invalid_argument("CmaEs: lambda must be at least 2");
+  s.mu = s.lambda / 2;
+  // Weights w_i = ln((lambda + 1) / 2) - ln i, i = 1..mu, normalised.
+  s.weights.resize(static_cast<Eigen::Index>(s.mu));
+  for (std::size_t i = 0; i < s.mu; ++i)
+    s.weights(static_cast<Eigen::Index>(i)) =
+        std::log((static_cast<double>(s.lambda) + 1.0) / 2.0) - std::log(static_cast<double>(i + 1));
+  s.weights /= s.weights.sum();
+  s.muEff = 1.0 / s.weights.squaredNorm();
+  // Table 1.
+  s.cSigma = (s.muEff + 2.0) / (n + s.muEff + 5.0);
+  s.dSigma = 1.0 + 2.0 * std::max(0.0, std::sqrt((s.muEff - 1.0) / (n + 1.0)) - 1.0) + s.cSigma;
+  s.cC = (4.0 + s.muEff / n) / (n + 4.0 + 2.0 * s.muEff / n);
+  s.c1 = 2.0 / ((n + 1.3) * (n + 1.3) + s.muEff);
+  s.cMu = std::min(1.0 - s.c1, 2.0 * (s.muEff - 2.0 + 1.0 / s.muEff) / ((n + 2.0) * (n + 2.0) + s.muEff));
+  s.chiN = std::sqrt(n) * (1.0 - 1.0 / (4.0 * n) + 1.0 / (21.0 * n * n));
+
+  s.mean = Eigen::Map<const State::Vector>(mean.data(), static_cast<Eigen::Index>(s.n));
+  s.sigma = s.sigma0 = sigma;
+  s.pSigma = State::Vector::Zero(static_cast<Eigen::Index>(s.n));
+  s.pC = State::Vector::Zero(static_cast<Eigen::Index>(s.n));
+  s.C = State::Matrix::Identity(static_cast<Eigen::Index>(s.n), static_cast<Eigen::Index>(s.n));
+  s.B = s.C;
+  s.D = State::Vector::Ones(static_cast<Eigen::Index>(s.n));
+  s.invSqrtC = s.C;
+}
+
+CmaEs::~CmaEs() = default;
+CmaEs::CmaEs(CmaEs&&) noexcept = default;
+CmaEs& CmaEs::operator=(CmaEs&&) noexcept = default;
+CmaEs::CmaEs(const CmaEs& other) : s_(std::make_unique<State>(*other.s_)) {}
+CmaEs& CmaEs::operator=(const CmaEs& other) {
+  if (this != &other) s_ = std::make_unique<State>(*other.s_);
+  return *this;
+}
+
+std::size_t CmaEs::dimension() const { return s_->n; }
+std::size_t CmaEs::lambda() const { return s_->lambda; }
+std::size_t CmaEs::mu() const { return s_->mu; }
+double CmaEs::muEff() const { return s_->muEff; }
+CmaEsStop CmaEs::stop() const { return s_->stop; }
+double CmaEs::sigma() const { return s_->sigma; }
+std::size_t CmaEs::generation() const { return s_->generation; }
+std::uint64_t CmaEs::evaluations() const { return s_->evaluations; }
+double CmaEs::bestCost() const { return s_->bestCost; }
+const std::vector<double>& CmaEs::best() const { return s_->best; }
+
+std::vector<double> CmaEs::mean() const { return {s_->mean.data(), s_->mean.data() + s_->n}; }
+
+double CmaEs::condition() const {
+  const double dMax = s_->D.maxCoeff(), dMin = s_->D.minCoeff();
+  return (dMax * dMax) / (dMin * dMin);
+}
+
+void CmaEs::ask(annevo::Rng& rng) {
+  State& s = *s_;
+  if (s.asked) throw std::logic_error("CmaEs: ask() twice without tell()");
+  const auto n = static_cast<Eigen::Index>(s.n), lambda = static_cast<Eigen::Index>(s.lambda);
+  s.y.resize(n, lambda);
+  s.x.resize(s.lambda * s.n);
+  State::Vector z(n);
+  for (Eigen::Index k = 0; k < lambda; ++k) {
+    for (Eigen::Index i = 0; i < n; ++i) z(i) = rng.normal();
+    s.y.col(k) = s.B * (s.D.cwiseProduct(z));
+    for (Eigen::Index i = 0; i < n; ++i) s.x[static_cast<std::size_t>(k * n + i)] = s.mean(i) + s.sigma * s.y(i, k);
+  }
+  s.asked = true;
+}
+
+std::span<const double> CmaEs::candidate(std::size_t k) const {
+  assert(s_->asked && k < s_->lambda);
+  return std::span<const double>(s_->x).subspan(k * s_->n, s_->n);
+}
+
+void CmaEs::tell(std::span<const double> costs) {
+  State& s = *s_;
+  if (!s.asked) throw std::logic_error("CmaEs: tell() without ask()");
+  if (costs.size() != s.lambda) throw std::logic_error("CmaEs: tell() needs one cost per candidate");
+  s.asked = false;
+  s.evaluations += s.lambda;
+  const auto n = static_cast<Eigen::Index>(s.n);
+
+  // 2. Rank (stable: ties keep the sampling order; NaN last).
+  std::vector<std::size_t> order(s.lambda);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  auto key = [&](std::size_t k) { return std::isnan(costs[k]) ? std::numeric_limits<double>::infinity() : costs[k]; };
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+  if (key(order[0]) < s.bestCost) {
+    s.bestCost = key(order[0]);
+    const auto first = s.x.begin() + static_cast<std::ptrdiff_t>(order[0] * s.n);
+    s.best.assign(first, first + static_cast<std::ptrdiff_t>(s.n));
+  }
+
+  // Recombination: <y>_w and the new mean.
+  State::Vector yW = State::Vector::Zero(n);
+  for (std::size_t i = 0; i < s.mu; ++i)
+    yW += s.weights(static_cast<Eigen::Index>(i)) * s.y.col(static_cast<Eigen::Index>(order[i]));
+  s.mean += s.sigma * yW;
+
+  // 3. CSA.
+  s.pSigma = (1.0 - s.cSigma) * s.pSigma + std::sqrt(s.cSigma * (2.0 - s.cSigma) * s.muEff) * (s.invSqrtC * yW);
+  const double psNorm = s.pSigma.norm();
+  const double gen = static_cast<double>(s.generation + 1);
+  const bool hSigma = psNorm / std::sqrt(1.0 - std::pow(1.0 - s.cSigma, 2.0 * gen)) / s.chiN <
+                      1.4 + 2.0 / (static_cast<double>(s.n) + 1.0);
+
+  // 4. Rank-one and rank-mu updates.
+  s.pC = (1.0 - s.cC) * s.pC + (hSigma ? std::sqrt(s.cC * (2.0 - s.cC) * s.muEff) : 0.0) * yW;
+  State::Matrix rankMu = State::Matrix::Zero(n, n);
+  for (std::size_t i = 0; i < s.mu; ++i) {
+    const auto col = s.y.col(static_cast<Eigen::Index>(order[i]));
+    rankMu.noalias() += s.weights(static_cast<Eigen::Index>(i)) * col * col.transpose();
+  }
+  const double deltaH = hSigma ? 0.0 : s.cC * (2.0 - s.cC);
+  s.C = (1.0 - s.c1 - s.cMu) * s.C + s.c1 * (s.pC * s.pC.transpose() + deltaH * s.C) + s.cMu * rankMu;
+
+  s.sigma *= std::exp((s.cSigma / s.dSigma) * (psNorm / s.chiN - 1.0));
+  if (s.sigma < s.settings.minSigma) s.sigma = s.settings.minSigma;
+
+  // 5. Lazy decomposition.
+  if (static_cast<double>(s.evaluations - s.eigenAt) >
+      static_cast<double>(s.lambda) / ((s.c1 + s.cMu) * static_cast<double>(s.n) * 10.0))
+    s.decompose();
+  ++s.generation;
+
+  // 6. Termination criteria.
+  std::vector<double> sorted(s.lambda);
+  for (std::size_t i = 0; i < s.lambda; ++i) sorted[i] = key(order[i]);
+  s.bestHistory.push_back(sorted.front());
+  const std::size_t kth =
+      std::min(s.lambda - 1, static_cast<std::size_t>(std::ceil(0.1 + static_cast<double>(s.lambda) / 4.0)));
+  s.equalHistory.push_back(std::abs(sorted[kth] - sorted.front()) <= s.settings.tolFun ||
+                           sorted[kth] == sorted.front());
+  while (s.bestHistory.size() > s.historyLength()) s.bestHistory.pop_front();
+  while (s.equalHistory.size() > s.historyLength()) s.equalHistory.pop_front();
+  s.stop = s.checkStop(sorted);
+}
+
+// --- IPOP ---------------------------------------------------------------------
+
+IpopCmaEs::IpopCmaEs(std::vector<double> center, const IpopSettings& settings, annevo::Rng& rng)
+    : center_(std::move(center)), settings_(settings), run_(start(settings.cma.lambda, rng)) {}
+
+CmaEs IpopCmaEs::start(std::size_t lambda, annevo::Rng& rng) const {
+  std::vector<double> mean = center_;
+  if (settings_.range > 0.0)
+    for (double& v : mean) v += rng.uniform(-settings_.range, settings_.range);
+  CmaEsSettings cma = settings_.cma;
+  cma.lambda = lambda;
+  cma.tolX = settings_.tolXFactor * settings_.sigma0;
+  return CmaEs(std::move(mean), settings_.sigma0, cma);
+}
+
+void IpopCmaEs::tell(std::span<const double> costs, annevo::Rng& rng) {
+  run_.tell(costs);
+  if (run_.stop() == CmaEsStop::None || restarts_ >= settings_.restarts) return;
+  lastStop_ = run_.stop();
+  const auto next = static_cast<std::size_t>(std::ceil(static_cast<double>(run_.lambda()) * settings_.increase));
+  run_ = start(next, rng);
+  ++restarts_;
+}
+
+}  // namespace evo
