@@ -44,6 +44,17 @@ for s in scenarios/*.xml; do
     --trace "$out/scenarios/$name.trace.csv" >/dev/null
 done
 
-# Paths of this checkout and build are not results.
+# Paths of this checkout and build are not results, nor CPU times (the
+# benchmark's "CPU seconds" line, the JSON files' "timing").
 grep -rlIF "$root" "$out" 2>/dev/null | while read -r f; do sed -i "s#$root#ROOT#g" "$f"; done || true
+find "$out" -name '*.txt' -exec sed -i '/^CPU seconds:/d' {} +
+find "$out" -name '*.json' -print0 | xargs -0 python3 -c '
+import json, sys
+for f in sys.argv[1:]:
+    d = json.load(open(f))
+    d.pop("timing", None)
+    for r in d.get("rows", []):
+        r.pop("timing", None)
+    json.dump(d, open(f, "w"), indent=2)
+'
 echo "recorded: $out"

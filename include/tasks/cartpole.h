@@ -65,6 +65,23 @@ struct CartPole {
 // Helpers of the integrator.
 inline double cartPoleSignum(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
 
+// The cart friction term -mu_c sgn(xDot) as the codes write it
+// (docs/pole-balancing.md "Task variants"):
+//   Signum:        sgn(0) = 0, a cart at rest feels none (annevo);
+//   SignumNonNeg:  sgn(x) = x >= 0 ? 1 : -1, as Gomez's ESP/CoSyNE code;
+//   None:          left out, as Stanley's NEAT code (it defines MUC, unused).
+enum class CartFriction { Signum, SignumNonNeg, None };
+
+template <CartFriction Friction>
+constexpr double cartFrictionForce(double xDot) {
+  if constexpr (Friction == CartFriction::None)
+    return 0.0;
+  else if constexpr (Friction == CartFriction::SignumNonNeg)
+    return CartPole::kCartFriction * (xDot >= 0.0 ? 1.0 : -1.0);
+  else
+    return CartPole::kCartFriction * cartPoleSignum(xDot);
+}
+
 inline CartPoleState cartPoleAddScaled(const CartPoleState& s, double h, const CartPoleState& d) {
   return {s.x + h * d.x,           s.xDot + h * d.xDot,
           s.theta1 + h * d.theta1, s.theta1Dot + h * d.theta1Dot,
@@ -72,7 +89,7 @@ inline CartPoleState cartPoleAddScaled(const CartPoleState& s, double h, const C
 }
 
 // d/dt of the state under a constant force (N) on the cart: Wieland's equations.
-template <int Poles>
+template <int Poles, CartFriction Friction = CartFriction::Signum>
 inline CartPoleState cartPoleDerivative(const CartPoleState& s, double force) {
   static_assert(Poles == 1 || Poles == 2, "one or two poles");
   using C = CartPole;
@@ -94,8 +111,7 @@ inline CartPoleState cartPoleDerivative(const CartPoleState& s, double force) {
     effMass += C::kPole2Mass * (1.0 - 0.75 * cos2 * cos2);
   }
   // Cart acceleration, then each pole's angular acceleration.
-  const double xDDot =
-      (force - C::kCartFriction * cartPoleSignum(s.xDot) + effForce) / (C::kCartMass + effMass);
+  const double xDDot = (force - cartFrictionForce<Friction>(s.xDot) + effForce) / (C::kCartMass + effMass);
   CartPoleState d;
   d.x = s.xDot;
   d.xDot = xDDot;
@@ -109,12 +125,12 @@ inline CartPoleState cartPoleDerivative(const CartPoleState& s, double force) {
 }
 
 // One classic fourth-order Runge-Kutta step of length h with the force held.
-template <int Poles>
+template <int Poles, CartFriction Friction = CartFriction::Signum>
 inline void cartPoleRk4Step(CartPoleState& s, double force, double h = CartPole::kStep) {
-  const CartPoleState k1 = cartPoleDerivative<Poles>(s, force);
-  const CartPoleState k2 = cartPoleDerivative<Poles>(cartPoleAddScaled(s, 0.5 * h, k1), force);
-  const CartPoleState k3 = cartPoleDerivative<Poles>(cartPoleAddScaled(s, 0.5 * h, k2), force);
-  const CartPoleState k4 = cartPoleDerivative<Poles>(cartPoleAddScaled(s, h, k3), force);
+  const CartPoleState k1 = cartPoleDerivative<Poles, Friction>(s, force);
+  const CartPoleState k2 = cartPoleDerivative<Poles, Friction>(cartPoleAddScaled(s, 0.5 * h, k1), force);
+  const CartPoleState k3 = cartPoleDerivative<Poles, Friction>(cartPoleAddScaled(s, 0.5 * h, k2), force);
+  const CartPoleState k4 = cartPoleDerivative<Poles, Friction>(cartPoleAddScaled(s, h, k3), force);
   const double h6 = h / 6.0;
   s.x += h6 * (k1.x + 2.0 * k2.x + 2.0 * k3.x + k4.x);
   s.xDot += h6 * (k1.xDot + 2.0 * k2.xDot + 2.0 * k3.xDot + k4.xDot);
@@ -127,9 +143,9 @@ inline void cartPoleRk4Step(CartPoleState& s, double force, double h = CartPole:
 }
 
 // One action: the force (N, applied as given) held for kStepsPerAction steps.
-template <int Poles>
+template <int Poles, CartFriction Friction = CartFriction::Signum>
 inline void cartPoleAct(CartPoleState& s, double force) {
-  for (int i = 0; i < CartPole::kStepsPerAction; ++i) cartPoleRk4Step<Poles>(s, force);
+  for (int i = 0; i < CartPole::kStepsPerAction; ++i) cartPoleRk4Step<Poles, Friction>(s, force);
 }
 
 // True while the cart is on the track and every pole within the failure

@@ -128,6 +128,9 @@ class ReusedRuns {
 
 nlohmann::json runsJson(const std::vector<RunResult>& results);
 nlohmann::json summaryJson(const Summary& summary);
+// CPU time of the runs: kept apart from runs and summary, which are results
+// and the same on every machine and thread count; this is not.
+nlohmann::json timingJson(const std::vector<RunResult>& results, const Summary& summary);
 // A benchmark's result file: the setting, its runs and their summary.
 nlohmann::json benchmarkJson(const Benchmark& benchmark, const std::vector<RunResult>& results);
 

@@ -64,6 +64,10 @@ class PoleBalancingTask final : public Task {
   // x, [x_dot,] theta1, [theta1_dot,] (theta2, [theta2_dot]) in the input
   // layout above; the output is "force" (neuron_names.cpp).
   ann::NeuronNames neuronNames() const override;
+  // longTest "champion" (gruau fitness): evaluate() scores the first 1,000
+  // actions only; championTest() runs successSteps and the generalization test.
+  bool testsChampion() const override { return champion_; }
+  Evaluation championTest(const ann::RTNN& net) const override;
 
   // The 625 starting states of the generalization test (Gruau et al. 1996, as
   // in NEAT's and ESP's code): x, xDot, theta1, theta1Dot each at
@@ -101,7 +105,8 @@ class PoleBalancingTask final : public Task {
   int poles_;
   bool velocities_;
   bool gruau_;
-  TaskOptions options_;
+  TaskOptions options_;  // resolved: every optional set
+  bool champion_ = false;
 };
 
 }  // namespace tasks

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,16 +18,29 @@
 namespace tasks {
 
 struct TaskOptions {
+  // Pole tasks: whose interface to the cart (docs/pole-balancing.md, "Task
+  // variants"): "annevo" (the thesis's, the default), "neat" (Stanley's NEAT
+  // C++ pole2 experiment) or "cosyne" (Gomez et al. 2008 and their ESP code).
+  // The literature variants are double-pole tasks (dpv, dpnv).
+  std::string variant = "annevo";
   // Pole tasks: "steps" (thesis: fitness = steps balanced) or "gruau"
   // (Gruau et al. 1996 damping fitness over the first 1,000 steps).
   std::string fitness = "steps";
-  double outputScale = 1.0;           // network output x scale = force command (thesis 6.1)
-  double initialAngleRad = 0.07;      // long pole's starting angle (about 4 degrees)
+  double outputScale = 1.0;           // network output x scale = force command (thesis 6.1); annevo only
+  // Long pole's starting angle; nullopt: the variant's (annevo and neat
+  // 0.07 rad, about 4 degrees; cosyne 4 degrees).
+  std::optional<double> initialAngleRad;
   std::uint64_t successSteps = 100000;  // steps to hold for success
   // "gruau" only: a net also needs to hold at least this many of the 625
   // generalization starts for 1,000 steps to count as solved (Stanley &
-  // Miikkulainen 2002 require 200); 0 turns the requirement off.
-  int gruauMinGeneralization = 200;
+  // Miikkulainen 2002 require 200); 0 turns the requirement off. nullopt:
+  // the variant's (annevo and neat 200, cosyne 0: its paper has no such test).
+  std::optional<int> gruauMinGeneralization;
+  // "gruau" only: which networks get the successSteps run (and the
+  // generalization test): "all" that reach 1,000 steps, inside evaluate(), or
+  // "champion", one per batch (Task::testsChampion; NEAT's protocol). nullopt:
+  // the variant's (annevo all; neat and cosyne champion). "steps" is "all".
+  std::optional<std::string> longTest;
   // Pole tasks: RTNN timesteps per action with the observation held (thesis
   // 5.3.1: one timestep per control cycle; 2 lets direct input-to-output
   // links answer the current observation). docs/pole-balancing.md.
@@ -41,6 +55,9 @@ struct TaskOptions {
 
   // Throws annevo::UserError naming the first bad field.
   void validate() const;
+  // These options with every nullopt replaced by the variant's default.
+  // Throws annevo::UserError for an unknown variant.
+  TaskOptions resolved() const;
 };
 
 // Throws annevo::UserError for an unknown name or invalid options.

@@ -14,6 +14,19 @@
 //     (a batch that would pass the cap is cut at the cap).
 //  4. With computeGeneralization, a solved run's winner is scored by
 //     Task::generalization (e.g. the 625 starting states of Gruau et al. 1996).
+//  5. A task that testsChampion() (NEAT's protocol) never reports a solver
+//     from evaluate(): after each batch the runner picks its champion, the
+//     network with the highest fitness (lowest index on ties) among those
+//     counted that was not champion-tested before in this run (the same
+//     network again, e.g. an elitist copy, is skipped, as NEAT tests the
+//     best species whose fitness improved), and runs Task::championTest() on
+//     it. If it passes it is the winner: evaluations to solve count the
+//     networks up to and including it. The test itself is not an evaluation
+//     (NEAT's and CoSyNE's counting).
+//
+// CPU time: every run measures the CPU seconds of its own thread and of its
+// evaluations on helper threads, so the figure is the run's work whatever the
+// thread count (RunResult::cpuSeconds; it does not affect any result).
 //
 // Threads: runs are spread over the threads; when there are fewer runs than
 // threads, each run evaluates its batches over its share of threads. A task
@@ -55,6 +68,7 @@ struct RunResult {
   double bestFitness = 0.0;           // best fitness among the counted networks
   std::optional<ann::RTNN> winner;    // the solving network (solved runs only)
   std::optional<int> generalization;  // Task::generalization(winner), when asked and available
+  double cpuSeconds = 0.0;            // CPU time of the run (all its threads); not a result
 };
 
 // Statistics over the runs; evaluation statistics are over solved runs only.
@@ -67,6 +81,8 @@ struct Summary {
   std::size_t generalized = 0;              // solved runs with a generalization score
   std::optional<double> meanGeneralization;
   std::optional<int> minGeneralization, maxGeneralization;
+  double cpuSeconds = 0.0;                    // all runs
+  std::optional<double> cpuSecondsPerSolved;  // cpuSeconds / solved (every run's work, solved or not)
 };
 
 Summary summarize(const std::vector<RunResult>& results);

@@ -43,6 +43,14 @@ class Task {
   // runner uses one thread for every run of this task; results do not depend
   // on it, only the speed does.
   virtual bool threadSafe() const { return true; }
+
+  // NEAT's protocol (TaskOptions::longTest "champion"): true when evaluate()
+  // only scores a network and never reports it solved, and the success test
+  // is championTest(), which the runner runs on one network per batch (the
+  // best one not tested before). Evaluation::fitness of championTest() is
+  // unused; its steps are the actions the test simulated.
+  virtual bool testsChampion() const { return false; }
+  virtual Evaluation championTest(const ann::RTNN& net) const { return evaluate(net); }
 };
 
 }  // namespace tasks

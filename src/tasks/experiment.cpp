@@ -12,6 +12,7 @@
 #include "annevo/error.h"
 #include "annevo/number_text.h"
 #include "annevo/rng.h"
+#include "tasks/pole_variants.h"
 
 namespace tasks {
 
@@ -25,7 +26,8 @@ using nlohmann::json;
 
 // Keys whose default is the task's own: shown as "default" when not given.
 const std::set<std::string>& taskDefaultKeys() {
-  static const std::set<std::string> keys = {"initial_angle", "net_steps", "input_timing", "min_generalization"};
+  static const std::set<std::string> keys = {"long_test", "initial_angle", "net_steps", "input_timing",
+                                             "min_generalization"};
   return keys;
 }
 
@@ -163,6 +165,7 @@ const std::vector<ParamSpec>& Setting::specs() {
   static const std::vector<ParamSpec> table = [] {
     const TaskOptions d;
     const std::vector<std::string> algorithms = algorithmNames();
+    const std::vector<std::string> variants = poleVariantNames();
     return std::vector<ParamSpec>{
         ParamSpec::choice("task", "spv", taskNames(), "the benchmark task (docs/pole-balancing.md)").mandatory(),
         ParamSpec::choice("algorithm", algorithms.front(), algorithms, "the algorithm (see `annevo algorithms`)")
@@ -170,18 +173,27 @@ const std::vector<ParamSpec>& Setting::specs() {
         ParamSpec::integer("runs", 30, 1, 1000000, "independent runs (thesis: 30)"),
         ParamSpec::seed("seed", 1, "base seed; run r uses deriveSeed(seed, {r})"),
         ParamSpec::integer("max_evaluations", 200000, 1, 1000000000000LL, "evaluations per run before giving up"),
+        ParamSpec::choice("variant", d.variant, variants,
+                          "pole tasks: annevo (the thesis's interface), neat (Stanley's NEAT pole2 code) or cosyne "
+                          "(Gomez et al. 2008); docs/pole-balancing.md"),
         ParamSpec::choice("fitness", d.fitness, {"steps", "gruau"},
                           "pole fitness: steps balanced (thesis) or gruau (Gruau et al. 1996 damping)"),
-        ParamSpec::real("output_scale", d.outputScale, 1e-9, 1e9, "network output x scale = force (thesis 6.1)"),
-        ParamSpec::real("initial_angle", d.initialAngleRad, -1.5, 1.5, "long pole's starting angle in radians"),
+        ParamSpec::choice("long_test", "all", {"champion", "all"},
+                          "gruau fitness: champion (one network per batch gets the 100,000-step and generalization "
+                          "tests, NEAT's protocol; the default of neat and cosyne) or all (every network that holds "
+                          "1,000 steps; annevo's default)"),
+        ParamSpec::real("output_scale", d.outputScale, 1e-9, 1e9,
+                        "network output x scale = force (thesis 6.1; variant annevo)"),
+        ParamSpec::real("initial_angle", 0.07, -1.5, 1.5,
+                        "long pole's starting angle in radians (default: the variant's, 0.07 or 4 degrees)"),
         ParamSpec::integer("net_steps", d.netStepsPerAction, 1, 100,
                            "pole tasks: RTNN timesteps per action (the thesis's timing: 1)"),
         ParamSpec::choice("input_timing", ann::toString(d.inputTiming), {"immediate", "latched"},
                           "pole tasks: immediate (a direct link answers the current observation) or latched "
                           "(one timestep later; docs/rtnn.md)"),
-        ParamSpec::integer("min_generalization", d.gruauMinGeneralization, 0, 625,
+        ParamSpec::integer("min_generalization", 200, 0, 625,
                            "gruau fitness: generalization starts (of 625) a winner must hold to count as solved "
-                           "(Stanley & Miikkulainen 2002: 200; 0 = none)"),
+                           "(default: the variant's; Stanley & Miikkulainen 2002: 200; 0 = none)"),
     };
   }();
   return table;
@@ -194,12 +206,16 @@ Setting Setting::from(ParamSet keys, ParamMap params) {
   s.runs = static_cast<std::size_t>(keys.getInt("runs"));
   s.seed = keys.getSeed("seed");
   s.maxEvaluations = static_cast<std::uint64_t>(keys.getInt("max_evaluations"));
-  s.taskOptions.fitness = keys.getString("fitness");
-  s.taskOptions.outputScale = keys.getDouble("output_scale");
-  s.taskOptions.initialAngleRad = keys.getDouble("initial_angle");
-  s.taskOptions.netStepsPerAction = static_cast<int>(keys.getInt("net_steps"));
-  s.taskOptions.inputTiming = *ann::parseInputTiming(keys.getString("input_timing"));
-  s.taskOptions.gruauMinGeneralization = static_cast<int>(keys.getInt("min_generalization"));
+  TaskOptions& o = s.taskOptions;
+  o.variant = keys.getString("variant");
+  o.fitness = keys.getString("fitness");
+  o.outputScale = keys.getDouble("output_scale");
+  if (keys.wasGiven("long_test")) o.longTest = keys.getString("long_test");
+  if (keys.wasGiven("initial_angle")) o.initialAngleRad = keys.getDouble("initial_angle");
+  o.netStepsPerAction = static_cast<int>(keys.getInt("net_steps"));
+  o.inputTiming = *ann::parseInputTiming(keys.getString("input_timing"));
+  if (keys.wasGiven("min_generalization"))
+    o.gruauMinGeneralization = static_cast<int>(keys.getInt("min_generalization"));
   s.keys = std::move(keys);
   s.params = std::move(params);
   return s;
@@ -240,19 +256,21 @@ RunConfig Benchmark::runConfig(unsigned threads) const {
 
 json Benchmark::settingJson() const {
   const Setting& s = setting;
-  json j = {{"task", s.task},
-            {"algorithm", s.algorithm},
-            {"runs", s.runs},
-            {"seed", s.seed},
-            {"max_evaluations", s.maxEvaluations},
-            {"fitness", s.taskOptions.fitness},
-            {"output_scale", s.taskOptions.outputScale},
-            {"params", algorithm.params().values()}};
-  if (s.keys.wasGiven("initial_angle")) j["initial_angle"] = s.taskOptions.initialAngleRad;
-  if (s.keys.wasGiven("net_steps")) j["net_steps"] = s.taskOptions.netStepsPerAction;
-  j["input_timing"] = ann::toString(s.taskOptions.inputTiming);
-  if (s.taskOptions.fitness == "gruau") j["min_generalization"] = s.taskOptions.gruauMinGeneralization;
-  return j;
+  const TaskOptions o = s.taskOptions.resolved();
+  return {{"task", s.task},
+          {"algorithm", s.algorithm},
+          {"runs", s.runs},
+          {"seed", s.seed},
+          {"max_evaluations", s.maxEvaluations},
+          {"variant", o.variant},
+          {"fitness", o.fitness},
+          {"long_test", *o.longTest},
+          {"output_scale", o.outputScale},
+          {"initial_angle", *o.initialAngleRad},
+          {"net_steps", o.netStepsPerAction},
+          {"input_timing", ann::toString(o.inputTiming)},
+          {"min_generalization", *o.gruauMinGeneralization},
+          {"params", algorithm.params().values()}};
 }
 
 // --- experiment files ----------------------------------------------------------------
@@ -401,9 +419,20 @@ std::optional<double> referenceValue(const json& reference, const char* key) {
 // --- --reuse ------------------------------------------------------------------------
 
 namespace {
+// The setting as a key: without runs and cap, and with the task settings that
+// files written before they were all recorded lack filled in with the values
+// they had then (annevo variant, every network tested, 0.07 rad, one network
+// step, 200 generalization starts).
 json withoutRunsAndCap(json setting) {
   setting.erase("runs");
   setting.erase("max_evaluations");
+  const json defaults = {{"variant", "annevo"},
+                         {"long_test", "all"},
+                         {"initial_angle", 0.07},
+                         {"net_steps", 1},
+                         {"min_generalization", 200}};
+  for (const auto& [key, value] : defaults.items())
+    if (!setting.contains(key)) setting[key] = value;
   return setting;
 }
 }  // namespace
@@ -479,6 +508,9 @@ ReusedRuns::PreviousRow ReusedRuns::readRow(const json& jr, std::size_t i) const
       if (!jrun["generalization"].is_number_integer()) fail(at, "expected \"generalization\" (an integer or null)");
       r.generalization = jrun["generalization"].get<int>();
     }
+    if (jr.contains("timing") && jr["timing"].contains("cpu_seconds") && jr["timing"]["cpu_seconds"].is_array() &&
+        k < jr["timing"]["cpu_seconds"].size() && jr["timing"]["cpu_seconds"][k].is_number())
+      r.cpuSeconds = jr["timing"]["cpu_seconds"][k].get<double>();  // older files have none
     if (r.evaluations > row.maxEvaluations) fail(at, "more evaluations than the row's max_evaluations");
     row.runs.push_back(r);
   }
@@ -514,10 +546,20 @@ json summaryJson(const Summary& s) {
   return j;
 }
 
+json timingJson(const std::vector<RunResult>& results, const Summary& s) {
+  json perRun = json::array();
+  for (const RunResult& r : results) perRun.push_back(r.cpuSeconds);
+  return {{"cpu_seconds", perRun},
+          {"cpu_seconds_total", s.cpuSeconds},
+          {"cpu_seconds_per_solved", orNull(s.cpuSecondsPerSolved)}};
+}
+
 json benchmarkJson(const Benchmark& benchmark, const std::vector<RunResult>& results) {
+  const Summary sum = summarize(results);
   json j = benchmark.settingJson();
   j["runs"] = runsJson(results);
-  j["summary"] = summaryJson(summarize(results));
+  j["summary"] = summaryJson(sum);
+  j["timing"] = timingJson(results, sum);
   return j;
 }
 
@@ -558,8 +600,13 @@ RowResult rowResult(const Experiment& experiment, const Benchmark& row, std::siz
   if (ratio) std::snprintf(ratioText, sizeof ratioText, "%.2f", *ratio);
   out.cells.push_back(ratioText);
 
-  out.json = {{"columns", cols},        {"setting", row.settingJson()}, {"summary", summaryJson(sum)},
-              {"reference", reference}, {"mean_ratio", orNull(ratio)},  {"runs", runsJson(results)}};
+  out.json = {{"columns", cols},
+              {"setting", row.settingJson()},
+              {"summary", summaryJson(sum)},
+              {"reference", reference},
+              {"mean_ratio", orNull(ratio)},
+              {"runs", runsJson(results)},
+              {"timing", timingJson(results, sum)}};
   if (reused) out.json["reused_runs"] = *reused;
   return out;
 }

@@ -97,13 +97,16 @@ double gruauFitness(std::uint64_t balancedSteps, std::span<const double> lastJig
 }
 
 PoleBalancingTask::PoleBalancingTask(int poles, bool velocities, TaskOptions options)
-    : poles_(poles), velocities_(velocities), gruau_(options.fitness == "gruau"), options_(std::move(options)) {
+    : poles_(poles), velocities_(velocities), gruau_(options.fitness == "gruau"), options_(options.resolved()) {
   if (poles_ != 1 && poles_ != 2)
     throw annevo::UserError("pole balancing: " + std::to_string(poles_) + " poles; expected 1 or 2");
+  if (options_.variant != "annevo")
+    throw annevo::UserError("pole balancing: variant '" + options_.variant + "' is a LiteraturePoleTask (makeTask)");
   options_.validate();
+  champion_ = *options_.longTest == "champion";
   const double limit = CartPole::failureAngle(poles_);
-  if (!(std::fabs(options_.initialAngleRad) < limit))
-    throw annevo::UserError("task option initialAngleRad = " + annevo::numberText(options_.initialAngleRad) +
+  if (!(std::fabs(*options_.initialAngleRad) < limit))
+    throw annevo::UserError("task option initialAngleRad = " + annevo::numberText(*options_.initialAngleRad) +
                             ": expected a starting angle inside the failure angle (|angle| < " +
                             annevo::numberText(limit, 6) + " rad)");
 }
@@ -124,7 +127,7 @@ evo::Problem PoleBalancingTask::problem() const {
 
 CartPoleState PoleBalancingTask::startState() const {
   CartPoleState s;
-  s.theta1 = options_.initialAngleRad;
+  s.theta1 = *options_.initialAngleRad;
   return s;
 }
 
@@ -218,19 +221,35 @@ Evaluation PoleBalancingTask::evaluate(const ann::RTNN& net) const {
   }
   // "gruau": one run from the standard start scores its first 1,000 actions
   // and goes on to successSteps (the reference codes' separate long run from
-  // the same start, with a flushed net, is the same trajectory).
+  // the same start, with a flushed net, is the same trajectory). With the
+  // champion protocol it stops at 1,000: the runner calls championTest().
   std::array<double, kGruauWindow> jiggles{};
-  const std::uint64_t length = success > kGruauWindow ? success : kGruauWindow;
+  const std::uint64_t length = success > kGruauWindow && !champion_ ? success : kGruauWindow;
   const std::uint64_t held = episode(model, state, startState(), length, jiggles);
   const std::uint64_t scored = held < kGruauWindow ? held : kGruauWindow;
   const std::size_t last = scored < 100 ? static_cast<std::size_t>(scored) : 100;
   e.fitness = gruauFitness(scored, std::span<const double>(jiggles).subspan(scored - last, last));
   e.steps = held + (held < length ? 1 : 0);
+  if (champion_) return e;
   e.solved = held >= success;
-  if (e.solved && options_.gruauMinGeneralization > 0) {
+  if (e.solved && *options_.gruauMinGeneralization > 0) {
     // The generalization runs are simulation work of this evaluation too.
-    e.solved = generalizationOf(model, state, e.steps) >= options_.gruauMinGeneralization;
+    e.solved = generalizationOf(model, state, e.steps) >= *options_.gruauMinGeneralization;
   }
+  return e;
+}
+
+Evaluation PoleBalancingTask::championTest(const ann::RTNN& net) const {
+  if (!champion_) return evaluate(net);
+  checkNet(net);
+  const ann::CompiledNet model = ann::compile(net);
+  ann::NetState state(model);
+  Evaluation e;
+  const std::uint64_t held = episode(model, state, startState(), options_.successSteps, {});
+  e.steps = held + (held < options_.successSteps ? 1 : 0);
+  e.solved = held >= options_.successSteps;
+  if (e.solved && *options_.gruauMinGeneralization > 0)
+    e.solved = generalizationOf(model, state, e.steps) >= *options_.gruauMinGeneralization;
   return e;
 }
 

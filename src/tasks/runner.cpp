@@ -1,15 +1,19 @@
 // The benchmark runner (include/tasks/runner.h).
 #include "tasks/runner.h"
 
+#include <time.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cassert>
 #include <condition_variable>
+#include <cstring>
 #include <exception>
 #include <mutex>
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <unordered_set>
 
 #include "annevo/error.h"
 #include "annevo/rng.h"
@@ -103,10 +107,41 @@ class BatchPool {
   std::exception_ptr error_;
 };
 
-// One run (runner.h, steps 1-4). `onBatch` gets the networks counted per batch.
+// CPU seconds the calling thread has used.
+double threadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// A fingerprint of a network's structure and parameters (runner.h step 5:
+// the same network is not champion-tested twice).
+std::uint64_t fingerprint(const ann::RTNN& net) {
+  std::uint64_t h = 0x9e3779b97f4a7c15ULL;
+  auto mix = [&h](std::uint64_t v) { h = annevo::deriveSeed(h, {v}); };
+  auto bits = [](double d) {
+    std::uint64_t b = 0;
+    std::memcpy(&b, &d, sizeof b);
+    return b;
+  };
+  for (const ann::Neuron& n : net.neurons()) {
+    mix(static_cast<std::uint64_t>(n.id) << 8 | static_cast<std::uint64_t>(n.activation));
+    mix(bits(n.theta));
+  }
+  for (const ann::Link& l : net.links()) {
+    mix(static_cast<std::uint64_t>(static_cast<std::uint32_t>(l.from)) << 32 | static_cast<std::uint32_t>(l.to));
+    mix(bits(l.weight));
+  }
+  return h;
+}
+
+// One run (runner.h, steps 1-5). `onBatch` gets the networks counted per batch.
 RunResult runWith(const Task& task, const evo::AlgorithmSetup& setup, std::uint64_t seed, std::uint64_t maxEvaluations,
                   BatchPool* pool, bool computeGeneralization, const std::function<void(std::uint64_t)>& onBatch) {
   assert(maxEvaluations >= 1);  // checked where the user wrote it
+  const double cpuStart = threadCpuSeconds();
+  const std::thread::id runThread = std::this_thread::get_id();
+  std::atomic<double> helperCpu{0.0};  // evaluations done on helper threads
   RunResult result;
   result.seed = seed;
   const std::unique_ptr<evo::AbstractEvolutionAlgorithm> algorithm = setup.make(seed);
@@ -114,6 +149,7 @@ RunResult runWith(const Task& task, const evo::AlgorithmSetup& setup, std::uint6
   bool anyCounted = false;
   std::vector<Evaluation> evals;
   std::vector<double> fitness;
+  std::unordered_set<std::uint64_t> tested;  // champions tested (step 5)
   while (result.evaluations < maxEvaluations) {
     std::vector<ann::RTNN> batch = algorithm->ask();
     const std::size_t counted =
@@ -123,7 +159,17 @@ RunResult runWith(const Task& task, const evo::AlgorithmSetup& setup, std::uint6
     // solver; in parallel all are evaluated. The scan below is the same.
     evals.assign(counted, Evaluation{});
     if (pool && pool->helpers() > 0 && counted > 1) {
-      pool->forEach(counted, [&](std::size_t i) { evals[i] = task.evaluate(batch[i]); });
+      pool->forEach(counted, [&](std::size_t i) {
+        if (std::this_thread::get_id() == runThread) {
+          evals[i] = task.evaluate(batch[i]);
+          return;
+        }
+        const double t0 = threadCpuSeconds();
+        evals[i] = task.evaluate(batch[i]);
+        const double used = threadCpuSeconds() - t0;
+        for (double old = helperCpu.load(); !helperCpu.compare_exchange_weak(old, old + used);) {
+        }
+      });
     } else {
       for (std::size_t i = 0; i < counted; ++i) {
         evals[i] = task.evaluate(batch[i]);
@@ -143,6 +189,25 @@ RunResult runWith(const Task& task, const evo::AlgorithmSetup& setup, std::uint6
         break;
       }
     }
+    // Step 5: the batch's champion not tested before gets the success test.
+    if (task.testsChampion() && counted > 0) {
+      std::optional<std::size_t> champion;
+      std::uint64_t championPrint = 0;
+      for (std::size_t i = 0; i < counted; ++i) {
+        if (champion && !(evals[i].fitness > evals[*champion].fitness)) continue;
+        const std::uint64_t print = fingerprint(batch[i]);
+        if (tested.count(print)) continue;
+        champion = i;
+        championPrint = print;
+      }
+      if (champion) {
+        tested.insert(championPrint);
+        if (task.championTest(batch[*champion]).solved) {
+          winner = *champion;
+          used = *champion + 1;
+        }
+      }
+    }
     result.evaluations += used;
     if (onBatch) onBatch(used);
 
@@ -158,6 +223,7 @@ RunResult runWith(const Task& task, const evo::AlgorithmSetup& setup, std::uint6
   }
   result.generations = algorithm->generation();
   if (computeGeneralization && result.winner) result.generalization = task.generalization(*result.winner);
+  result.cpuSeconds = threadCpuSeconds() - cpuStart + helperCpu.load();
   return result;
 }
 
@@ -288,6 +354,8 @@ Summary summarize(const std::vector<RunResult>& results) {
     s.medianEvaluations = evals.size() % 2 ? static_cast<double>(evals[m])
                                            : 0.5 * (static_cast<double>(evals[m - 1]) + static_cast<double>(evals[m]));
   }
+  for (const RunResult& r : results) s.cpuSeconds += r.cpuSeconds;
+  if (s.solved > 0) s.cpuSecondsPerSolved = s.cpuSeconds / static_cast<double>(s.solved);
   s.generalized = gen.size();
   if (!gen.empty()) {
     s.minGeneralization = *std::min_element(gen.begin(), gen.end());

@@ -277,6 +277,72 @@ TEST(Runner, UnknownAlgorithmAndBadParametersAreUserErrorsBeforeAnyRun) {
       annevo::UserError);
 }
 
+// NEAT's protocol: evaluate() never solves; the runner tests one champion
+// per batch. Fitness is the first weight; the champion test passes when it
+// exceeds `threshold`. Counts its champion tests.
+class ChampionTask final : public tasks::Task {
+ public:
+  explicit ChampionTask(double threshold) : threshold_(threshold) {}
+  std::string name() const override { return "champion"; }
+  evo::Problem problem() const override { return {2, 1, 1.0}; }
+  tasks::Evaluation evaluate(const ann::RTNN& net) const override { return {net.links()[0].weight, false, 1}; }
+  bool testsChampion() const override { return true; }
+  tasks::Evaluation championTest(const ann::RTNN& net) const override {
+    ++tests_;
+    return {0.0, net.links()[0].weight > threshold_, 1};
+  }
+  int tests() const { return tests_.load(); }
+
+ private:
+  double threshold_;
+  mutable std::atomic<int> tests_{0};
+};
+
+TEST(Runner, TheChampionOfEachBatchIsTestedAndCountedUpToItsIndex) {
+  // Random search, batches of 7: the first batch whose largest first weight
+  // passes 0.9 wins, counted up to that network's index in its batch.
+  const ChampionTask task(0.9);
+  const tasks::RunResult r =
+      testutil::runOnce(task, "random-search", {{"PopulationSize", "7"}, {"WeightRange", "1"}}, 3, 10000);
+  ASSERT_TRUE(r.solved);
+  auto alg = evo::EvolutionAlgorithmFactory::getEvolutionAlgorithm(
+      "random-search", {{"PopulationSize", "7"}, {"WeightRange", "1"}}, task.problem(), 3);
+  std::uint64_t expected = 0;
+  for (std::uint64_t before = 0;; before += 7) {
+    const std::vector<ann::RTNN> batch = alg->ask();
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < batch.size(); ++i)
+      if (batch[i].links()[0].weight > batch[best].links()[0].weight) best = i;
+    if (batch[best].links()[0].weight > 0.9) {
+      expected = before + best + 1;
+      break;
+    }
+    alg->tell(std::vector<double>(batch.size(), 0.0));
+  }
+  EXPECT_EQ(r.evaluations, expected);
+  EXPECT_GT(r.winner->links()[0].weight, 0.9);
+  EXPECT_EQ(r.generations, (expected - 1) / 7);
+}
+
+TEST(Runner, TheSameNetworkIsNotChampionTestedTwice) {
+  // WeightRange 0: every network of every batch is the same; its one test
+  // fails, and it is never tested again.
+  const ChampionTask task(0.5);
+  const tasks::RunResult r =
+      testutil::runOnce(task, "random-search", {{"PopulationSize", "5"}, {"WeightRange", "0"}}, 1, 500);
+  EXPECT_FALSE(r.solved);
+  EXPECT_EQ(r.evaluations, 500u);
+  EXPECT_EQ(task.tests(), 1);
+}
+
+TEST(Runner, EveryRunMeasuresItsCpuTime) {
+  const std::vector<tasks::RunResult> results = tasks::runBenchmark(FirstWeightTask(0.9), config(4, 2));
+  for (const tasks::RunResult& r : results) EXPECT_GT(r.cpuSeconds, 0.0);
+  const tasks::Summary s = tasks::summarize(results);
+  ASSERT_TRUE(s.cpuSecondsPerSolved);
+  EXPECT_DOUBLE_EQ(*s.cpuSecondsPerSolved, s.cpuSeconds / static_cast<double>(s.solved));
+}
+
 TEST(Summary, StatisticsAreOverSolvedRunsWithTheMedianOfAnEvenCount) {
   std::vector<tasks::RunResult> runs(5);
   const std::uint64_t evals[] = {400, 100, 300, 200, 9999};

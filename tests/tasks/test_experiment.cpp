@@ -80,7 +80,12 @@ TEST(Experiment, ColumnsShowSettingsAndParametersAsInTheTable) {
   const nlohmann::json setting = rows[0].settingJson();
   EXPECT_EQ(setting["params"]["PopulationSize"], "10");
   EXPECT_TRUE(setting["params"].contains("HiddenActivation"));
-  EXPECT_FALSE(setting.contains("net_steps"));
+  // And every setting that defines the task, the task's defaults filled in.
+  EXPECT_EQ(setting["net_steps"], 1);
+  EXPECT_EQ(setting["variant"], "annevo");
+  EXPECT_EQ(setting["long_test"], "all");
+  EXPECT_EQ(setting["initial_angle"], 0.07);
+  EXPECT_EQ(setting["min_generalization"], 200);
   EXPECT_EQ(rows[1].settingJson()["net_steps"], 2);
 }
 

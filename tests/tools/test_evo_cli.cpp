@@ -95,7 +95,14 @@ TEST(EvoCli, ResultsAreTheSameOnOneAndOnTwoThreads) {
                             t + " --param PopulationSize=20 --json " + (dir / (std::string(t) + ".json")).string());
     ASSERT_EQ(r.exitCode, 0) << r.output;
   }
-  const std::string one = readFile(dir / "1.json"), two = readFile(dir / "2.json");
+  // Everything but the CPU seconds (json "timing"), which are not results.
+  auto results = [&](const std::string& file) {
+    json j = json::parse(readFile(dir / file));
+    EXPECT_TRUE(j.contains("timing"));
+    j.erase("timing");
+    return j.dump(2);
+  };
+  const std::string one = results("1.json"), two = results("2.json");
   EXPECT_FALSE(one.empty());
   EXPECT_EQ(one, two);
   // And a single long run evaluating its batches on two threads.
@@ -106,7 +113,7 @@ TEST(EvoCli, ResultsAreTheSameOnOneAndOnTwoThreads) {
                   .exitCode,
               0);
   }
-  EXPECT_EQ(readFile(dir / "single1.json"), readFile(dir / "single2.json"));
+  EXPECT_EQ(results("single1.json"), results("single2.json"));
 }
 
 // --net-steps gives the network more timesteps per action (the thesis's

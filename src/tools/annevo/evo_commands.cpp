@@ -179,7 +179,11 @@ void benchmark(const BenchmarkCommand& o) {
 
   std::cout << "task " << s.task << ", algorithm " << s.algorithm << ", " << s.runs << " runs, seed " << s.seed
             << ", at most " << s.maxEvaluations << " evaluations per run, fitness " << s.taskOptions.fitness
-            << ", output scale " << number(s.taskOptions.outputScale) << "\n";
+            << ", output scale " << number(s.taskOptions.outputScale);
+  const tasks::TaskOptions resolved = s.taskOptions.resolved();
+  if (resolved.variant != "annevo" || *resolved.longTest != "all")
+    std::cout << ", variant " << resolved.variant << ", long test " << *resolved.longTest;
+  std::cout << "\n";
   std::cout << "solved " << sum.solved << "/" << sum.runs << "\n";
   if (sum.solved > 0) {
     std::cout << "evaluations to solve (solved runs): min " << *sum.minEvaluations << "  max " << *sum.maxEvaluations
@@ -187,6 +191,9 @@ void benchmark(const BenchmarkCommand& o) {
   } else {
     std::cout << "evaluations to solve: - (no run solved)\n";
   }
+  if (sum.cpuSecondsPerSolved)
+    std::cout << "CPU seconds: " << number(sum.cpuSeconds) << " in all, " << number(*sum.cpuSecondsPerSolved)
+              << " per solved run\n";
   if (s.taskOptions.fitness == "gruau") {
     if (sum.generalized > 0)
       std::cout << "generalization (starts held of " << 625 << ", solved runs): mean "
