@@ -29,6 +29,12 @@
          (gnarl-classic) also give its fmax (eq. 4.2), since food is unbounded:
          <Param name="MaxFitness" value="10"/> -->
     <Param name="algorithm" value="neat"/>
+    <!-- The units of the runs in docs/results/simulation.md (NEAT's defaults
+         until 2026-12-15; now the NEAT paper's sigmoid, WeightScale 4.9).
+         WeightScale is NEAT's: drop it with another algorithm. -->
+    <Param name="HiddenActivation" value="linear"/>
+    <Param name="OutputActivation" value="linear"/>
+    <Param name="WeightScale" value="1"/>
     <Param name="PopulationSize" value="10"/>
     <Param name="fitness" value="food-gathering"/>
     <Param name="fitness.motionWeight" value="0.5"/>

@@ -25,6 +25,12 @@
     <!-- NEAT and EANT did best in docs/results/simulation.md (random search
          too, with this small network); any registered algorithm runs. -->
     <Param name="algorithm" value="neat"/>
+    <!-- The units of the runs in docs/results/simulation.md (NEAT's defaults
+         until 2026-12-15; now the NEAT paper's sigmoid, WeightScale 4.9).
+         WeightScale is NEAT's: drop it with another algorithm. -->
+    <Param name="HiddenActivation" value="linear"/>
+    <Param name="OutputActivation" value="linear"/>
+    <Param name="WeightScale" value="1"/>
     <Param name="PopulationSize" value="10"/>
     <Param name="fitness" value="obstacle-avoidance"/>
     <Param name="ticksPerDriver" value="1500"/>

@@ -21,10 +21,16 @@ for scen in food_gathering wall_following obstacle_avoidance; do
     f="$OUT/scenarios/${scen}_$alg.xml"
     extra=""
     [ "$alg" = eant ] && extra='<Param name="mu" value="2"/><Param name="lambda" value="5"/>'
+    # NEAT's units of these runs (its defaults until 2026-12-15); the shipped
+    # scenarios name them too.
+    [ "$alg" = neat ] && extra='<Param name="HiddenActivation" value="linear"/><Param name="OutputActivation" value="linear"/><Param name="WeightScale" value="1"/>'
     # GNARL's fmax for the unbounded food fitness (see food_gathering.xml).
     case $scen/$alg in food_gathering/gnarl-*) extra='<Param name="MaxFitness" value="10"/>' ;; esac
     case $alg in gnarl-*) extra="$extra${GNARL_PARAMS:-}" ;; esac
-    sed -e "s|<Param name=\"algorithm\" value=\"[^\"]*\"/>|<Param name=\"algorithm\" value=\"$alg\"/>$extra|" \
+    # The shipped scenarios' NEAT units go; $extra gives them back to neat.
+    sed -e '/<!-- The units of the runs/,/-->/d' -e '/name="HiddenActivation"/d' -e '/name="OutputActivation"/d' \
+        -e '/name="WeightScale"/d' \
+        -e "s|<Param name=\"algorithm\" value=\"[^\"]*\"/>|<Param name=\"algorithm\" value=\"$alg\"/>$extra|" \
         -e '/stopEvolutionFitness/d' "$SRC/scenarios/$scen.xml" > "$f"
     for seed in 1 2 3 4 5; do
       echo "$f $OUT/$scen/$alg/$seed $seed" >> "$jobs"

@@ -40,7 +40,7 @@ struct NeatConfig {
   ReproductionConfig reproduction;
   double mateOnlyProbability = 0.2;  // crossover offspring left unmutated
   double initialWeightRange = 1.0;   // start weights U(-r, r)
-  double weightScale = 1.0;          // decoded weight = gene weight x scale (4.9: NEAT's steep sigmoid)
+  double weightScale = 4.9;          // decoded weight = gene weight x scale (NEAT's steep sigmoid)
   bool runWideInnovations = false;   // InnovationMemory = run (else generation)
 
   static std::vector<ParamSpec> specs();

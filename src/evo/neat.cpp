@@ -47,6 +47,13 @@ ReproductionConfig reproductionConfigFrom(const ParamSet& params) {
 
 std::vector<ParamSpec> NeatConfig::specs() {
   std::vector<ParamSpec> s = CommonConfig::specs(150);
+  // The NEAT paper's units (section 4.1): 1 / (1 + exp(-4.9 x)) everywhere,
+  // here sigmoid neurons with WeightScale 4.9.
+  for (ParamSpec& p : s)
+    if (p.name == "HiddenActivation" || p.name == "OutputActivation") {
+      p = p.withDefault("sigmoid");
+      p.description += "; NEAT paper: sigmoid (with WeightScale 4.9)";
+    }
   s.push_back(ParamSpec::real("CompatibilityExcess", 1.0, 0.0, 1e6, "c1 of eq. 4.6 (excess genes; NEAT paper 1.0)"));
   for (ParamSpec& p : neatSelectionSpecs(0.4, 3.0)) s.push_back(std::move(p));
   s.push_back(
@@ -69,7 +76,7 @@ std::vector<ParamSpec> NeatConfig::specs() {
                       "a gene disabled in either parent is enabled in the child (NEAT paper: disabled with 75%)"));
   s.push_back(ParamSpec::real("MateOnlyProbability", 0.2, 0.0, 1.0,
                               "a crossover child is not mutated (Stanley's NEAT mate_only_prob 0.2)"));
-  s.push_back(ParamSpec::real("WeightScale", 1.0, 1e-9, 1e6,
+  s.push_back(ParamSpec::real("WeightScale", 4.9, 1e-9, 1e6,
                               "decoded link weight = gene weight x this; 4.9 with sigmoid neurons is NEAT's "
                               "1/(1+exp(-4.9x))"));
   s.push_back(ParamSpec::choice("InnovationMemory", "generation", {"generation", "run"},
