@@ -20,7 +20,7 @@
 //     lambda / ((c_1 + c_mu) n 10) evaluations have passed since the last time.
 //  6. stop() names the tutorial's termination criteria that fired (TolFun,
 //     TolX, EqualFunValues, ConditionCov, NoEffectAxis, NoEffectCoord,
-//     TolUpSigma); IpopCmaEs then restarts with lambda doubled.
+//     TolUpSigma, Stagnation); IpopCmaEs then restarts with lambda doubled.
 //
 // Eigen is an implementation detail (src/evo/cmaes.cpp): the interface uses
 // std::vector and spans, so no user of evo needs Eigen's headers.
@@ -47,6 +47,7 @@ enum class CmaEsStop : std::uint8_t {
   NoEffectAxis,    // 0.1 sigma along a principal axis does not change m
   NoEffectCoord,   // 0.2 standard deviations in a coordinate do not change m
   TolUpSigma,      // sigma grew by more than 1e20 relative to the largest eigenvalue
+  Stagnation,      // the median of the recent best and median costs stopped improving
 };
 std::string_view toString(CmaEsStop stop);
 

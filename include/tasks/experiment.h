@@ -86,7 +86,7 @@ struct Experiment {
 Experiment readExperiment(const std::string& file, const annevo::ParamMap& overrides = {});
 
 // Every row prepared; a column that names neither a setting key nor a
-// parameter of the row's algorithm is a UserError.
+// parameter of some row's algorithm is a UserError (the other rows show "-").
 std::vector<Benchmark> prepareRows(const Experiment& experiment);
 
 // The text of a row's column: a setting key or an algorithm parameter.

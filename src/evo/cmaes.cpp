@@ -65,6 +65,7 @@ struct CmaEs::State {
   bool asked = false;
 
   // Termination bookkeeping.
+  std::vector<double> bestLog, medianLog;  // best and median cost of every generation (Stagnation)
   std::deque<double> bestHistory;  // best cost of each recent generation
   std::deque<bool> equalHistory;   // best equal to k-th best, recent generations
   CmaEsStop stop = CmaEsStop::None;
@@ -118,6 +119,26 @@ struct CmaEs::State {
       if (mean(i) + 0.2 * sigma * std::sqrt(C(i, i)) == mean(i)) return CmaEsStop::NoEffectCoord;
     // TolUpSigma.
     if (sigma > 1e20 * sigma0 * dMax) return CmaEsStop::TolUpSigma;
+    // Stagnation: over the last 20% of the generations, but at least
+    // 120 + 30 n / lambda, the median of the newest 30% of the best and of
+    // the median costs is no better than that of the oldest 30%.
+    const std::size_t span = std::max<std::size_t>(
+        static_cast<std::size_t>(120.0 + 30.0 * static_cast<double>(n) / static_cast<double>(lambda)),
+        bestLog.size() / 5);
+    if (bestLog.size() >= span) {
+      auto stalled = [&](const std::vector<double>& log) {
+        const std::size_t part = std::max<std::size_t>(1, span * 3 / 10);
+        const auto begin = log.end() - static_cast<std::ptrdiff_t>(span);
+        std::vector<double> oldest(begin, begin + static_cast<std::ptrdiff_t>(part));
+        std::vector<double> newest(log.end() - static_cast<std::ptrdiff_t>(part), log.end());
+        auto median = [](std::vector<double>& v) {
+          std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+          return v[v.size() / 2];
+        };
+        return median(newest) >= median(oldest);
+      };
+      if (stalled(bestLog) && stalled(medianLog)) return CmaEsStop::Stagnation;
+    }
     return CmaEsStop::None;
   }
 };
@@ -259,6 +280,8 @@ void CmaEs::tell(std::span<const double> costs) {
   std::vector<double> sorted(s.lambda);
   for (std::size_t i = 0; i < s.lambda; ++i) sorted[i] = key(order[i]);
   s.bestHistory.push_back(sorted.front());
+  s.bestLog.push_back(sorted.front());
+  s.medianLog.push_back(sorted[s.lambda / 2]);
   const std::size_t kth =
       std::min(s.lambda - 1, static_cast<std::size_t>(std::ceil(0.1 + static_cast<double>(s.lambda) / 4.0)));
   s.equalHistory.push_back(std::abs(sorted[kth] - sorted.front()) <= s.settings.tolFun ||

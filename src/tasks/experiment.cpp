@@ -393,13 +393,16 @@ Experiment readExperiment(const std::string& file, const ParamMap& overrides) {
 
 std::vector<Benchmark> prepareRows(const Experiment& experiment) {
   std::vector<Benchmark> rows;
-  for (const ExperimentRow& row : experiment.rows) {
-    rows.push_back(prepare(row.setting, row.origin));
-    for (const std::string& c : experiment.columns)
-      if (!isKey(c) && !rows.back().algorithm.params().has(c))
-        throw annevo::UserError("column \"" + c + "\" is neither a parameter of " + row.setting.algorithm +
-                                    " nor a setting (" + keyList() + ")",
-                                experiment.file);
+  for (const ExperimentRow& row : experiment.rows) rows.push_back(prepare(row.setting, row.origin));
+  // A column is a setting or a parameter of at least one row's algorithm
+  // (rows of the other algorithms show "-").
+  for (const std::string& c : experiment.columns) {
+    bool known = isKey(c);
+    for (const Benchmark& row : rows) known = known || row.algorithm.params().has(c);
+    if (!known)
+      throw annevo::UserError(
+          "column \"" + c + "\" is neither a parameter of any row's algorithm nor a setting (" + keyList() + ")",
+          experiment.file);
   }
   return rows;
 }
