@@ -74,6 +74,19 @@ class PoleBalancingTask final : public Task {
   // {0.05, 0.25, 0.5, 0.75, 0.95} of [-2.16, 2.16] m, [-1.35, 1.35] m/s,
   // [-3.6, 3.6] deg, [-8.6, 8.6] deg/s; the short pole upright and at rest.
   static std::array<CartPoleState, kGeneralizationStarts> generalizationStarts();
+  // The test itself for any episode function (start, maxSteps) -> actions
+  // held: the starts holding at least minHeld of kGeneralizationSteps
+  // actions; adds the actions simulated to stepsUsed.
+  template <class Episode>
+  static int countGeneralization(const Episode& episode, std::uint64_t minHeld, std::uint64_t& stepsUsed) {
+    int held = 0;
+    for (const CartPoleState& start : generalizationStarts()) {
+      const std::uint64_t n = episode(start, kGeneralizationSteps);
+      stepsUsed += n + (n < kGeneralizationSteps ? 1 : 0);
+      if (n >= minHeld) ++held;
+    }
+    return held;
+  }
 
   // The standard start: everything zero but theta1 = initialAngleRad.
   CartPoleState startState() const;

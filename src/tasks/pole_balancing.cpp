@@ -195,13 +195,9 @@ std::vector<CartPoleState> PoleBalancingTask::trajectory(const ann::RTNN& net, s
 
 int PoleBalancingTask::generalizationOf(const ann::CompiledNet& model, ann::NetState& state,
                                         std::uint64_t& stepsUsed) const {
-  int held = 0;
-  for (const CartPoleState& start : generalizationStarts()) {
-    const std::uint64_t n = episode(model, state, start, kGeneralizationSteps, {});
-    stepsUsed += n + (n < kGeneralizationSteps ? 1 : 0);
-    if (n == kGeneralizationSteps) ++held;
-  }
-  return held;
+  return countGeneralization(
+      [&](const CartPoleState& start, std::uint64_t steps) { return episode(model, state, start, steps, {}); },
+      kGeneralizationSteps, stepsUsed);
 }
 
 Evaluation PoleBalancingTask::evaluate(const ann::RTNN& net) const {

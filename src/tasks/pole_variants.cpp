@@ -223,14 +223,10 @@ bool LiteraturePoleTask::heldLong(std::uint64_t balanced) const {
 
 int LiteraturePoleTask::generalizationOf(const ann::CompiledNet& model, ann::NetState& state,
                                          std::uint64_t& stepsUsed) const {
-  int held = 0;
-  for (const CartPoleState& start : PoleBalancingTask::generalizationStarts()) {
-    const std::uint64_t n = episode(model, state, start, kGeneralizationSteps, {});
-    stepsUsed += n + (n < kGeneralizationSteps ? 1 : 0);
-    // NEAT: balanced_sum >= 999; ESP: steps (failing action included) >= 1000.
-    if (n + 1 >= kGeneralizationSteps) ++held;
-  }
-  return held;
+  // NEAT: balanced_sum >= 999; ESP: steps (failing action included) >= 1000.
+  return PoleBalancingTask::countGeneralization(
+      [&](const CartPoleState& start, std::uint64_t steps) { return episode(model, state, start, steps, {}); },
+      kGeneralizationSteps - 1, stepsUsed);
 }
 
 bool LiteraturePoleTask::passes(const ann::CompiledNet& model, ann::NetState& state, std::uint64_t& stepsUsed) const {

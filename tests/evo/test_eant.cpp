@@ -188,11 +188,13 @@ TEST(Eant, SameSeedSameRun) {
   }
 }
 
-TEST(Eant, OnlineAndBatchInterfacesAgree) {
-  auto batch = make({{"N", "2"}, {"mu", "2"}, {"lambda", "3"}}, 7);
-  auto online = make({{"N", "2"}, {"mu", "2"}, {"lambda", "3"}}, 7);
+// The networks a batch run hands out over `generations` are the ones the
+// online interface hands out, one after another.
+void expectOnlineEqualsBatch(const evo::ParamMap& params, int generations) {
+  auto batch = make(params, 7);
+  auto online = make(params, 7);
   std::vector<ann::RTNN> seen;
-  for (int g = 0; g < 6; ++g) {
+  for (int g = 0; g < generations; ++g) {
     std::vector<ann::RTNN> nets = batch->ask();
     std::vector<double> f;
     for (const ann::RTNN& n : nets) f.push_back(fitnessOf(n));
@@ -206,6 +208,8 @@ TEST(Eant, OnlineAndBatchInterfacesAgree) {
     last = fitnessOf(got);
   }
 }
+
+TEST(Eant, OnlineAndBatchInterfacesAgree) { expectOnlineEqualsBatch({{"N", "2"}, {"mu", "2"}, {"lambda", "3"}}, 6); }
 
 // Exploitation = cma-es (EANT2): each of the best mu structures gets its own
 // CMA-ES for the exploitation phase; lambda candidates each per generation,
@@ -234,23 +238,7 @@ TEST(Eant, CmaEsExploitationTunesEachParentsStructureWithItsOwnStrategy) {
 }
 
 TEST(Eant, CmaEsExploitationGivesTheSameRunOnlineAndInBatches) {
-  const evo::ParamMap params{{"Exploitation", "cma-es"}, {"N", "3"}, {"mu", "2"}, {"lambda", "3"}};
-  auto batch = make(params, 7);
-  auto online = make(params, 7);
-  std::vector<ann::RTNN> seen;
-  for (int g = 0; g < 7; ++g) {
-    std::vector<ann::RTNN> nets = batch->ask();
-    std::vector<double> f;
-    for (const ann::RTNN& n : nets) f.push_back(fitnessOf(n));
-    batch->tell(f);
-    seen.insert(seen.end(), nets.begin(), nets.end());
-  }
-  double last = 0.0;
-  for (const ann::RTNN& expected : seen) {
-    const ann::RTNN& got = online->nextRtnn(last);
-    ASSERT_TRUE(got.sameNetwork(expected));
-    last = fitnessOf(got);
-  }
+  expectOnlineEqualsBatch({{"Exploitation", "cma-es"}, {"N", "3"}, {"mu", "2"}, {"lambda", "3"}}, 7);
 }
 
 TEST(Eant, SolvesTheSinglePoleWithVelocitiesEveryTime) {
