@@ -25,11 +25,13 @@ namespace evo {
 
 struct CmaNeuroEsConfig {
   RecurrentShapeConfig shape;
-  std::size_t lambda = 0;    // PopulationSize of the first run; 0: 4 + floor(3 ln n)
-  double sigma0 = 1.0;       // InitialStepSize
-  double meanRange = 0.0;    // InitialMeanRange
-  std::size_t restarts = 9;  // Restarts
-  double minSigma = 0.0;     // MinStepSize
+  std::size_t lambda = 0;            // PopulationSize of the first run; 0: 4 + floor(3 ln n)
+  double sigma0 = 1.0;               // InitialStepSize
+  double meanRange = 0.0;            // InitialMeanRange
+  std::size_t restarts = 9;          // Restarts
+  double increase = 2.0;             // PopulationIncrease
+  double minSigma = 0.0;             // MinStepSize
+  std::size_t stallGenerations = 0;  // StallGenerations
 
   static std::vector<ParamSpec> specs();
   static CmaNeuroEsConfig from(const ParamSet& params);

@@ -48,6 +48,7 @@ enum class CmaEsStop : std::uint8_t {
   NoEffectCoord,   // 0.2 standard deviations in a coordinate do not change m
   TolUpSigma,      // sigma grew by more than 1e20 relative to the largest eigenvalue
   Stagnation,      // the median of the recent best and median costs stopped improving
+  NoProgress,      // the run's best cost did not improve for CmaEsSettings::stallGenerations
 };
 std::string_view toString(CmaEsStop stop);
 
@@ -57,6 +58,10 @@ struct CmaEsSettings {
   double tolX = 1e-12;     // absolute; the tutorial's 1e-12 sigma_0 is set by IpopCmaEs
   double maxCondition = 1e14;
   double minSigma = 0.0;  // sigma is kept at least this (0: no bound)
+  // Stop when the run's best cost has not improved for this many
+  // generations (0: never). Not one of the tutorial's criteria: for
+  // episodic tasks whose runs stall on a plateau long before any of those fires.
+  std::size_t stallGenerations = 0;
 };
 
 class CmaEs {

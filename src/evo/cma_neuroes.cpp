@@ -13,7 +13,12 @@ std::vector<ParamSpec> CmaNeuroEsConfig::specs() {
                               "a run starts at x uniform in [-r, r] per parameter (0: at x = 0)"));
   s.push_back(ParamSpec::integer("Restarts", 9, 0, 100,
                                  "IPOP restarts with doubled lambda when a run stops (Auger & Hansen 2005)"));
+  s.push_back(ParamSpec::real("PopulationIncrease", 2.0, 1.0, 100.0,
+                              "lambda of a restart = lambda of the run before x this (IPOP: 2; 1: local restarts)"));
   s.push_back(ParamSpec::real("MinStepSize", 0.0, 0.0, 1e6, "sigma is kept at least this (0: no bound)"));
+  s.push_back(ParamSpec::integer("StallGenerations", 0, 0, 1000000,
+                                 "restart when the run's best fitness has not improved for this many generations "
+                                 "(0: only the tutorial's stop criteria)"));
   return s;
 }
 
@@ -24,7 +29,9 @@ CmaNeuroEsConfig CmaNeuroEsConfig::from(const ParamSet& params) {
   c.sigma0 = params.getDouble("InitialStepSize");
   c.meanRange = params.getDouble("InitialMeanRange");
   c.restarts = static_cast<std::size_t>(params.getInt("Restarts"));
+  c.increase = params.getDouble("PopulationIncrease");
   c.minSigma = params.getDouble("MinStepSize");
+  c.stallGenerations = static_cast<std::size_t>(params.getInt("StallGenerations"));
   if (c.lambda == 1)
     throw annevo::UserError("algorithm cma-es: PopulationSize = 1: expected 0 (default) or at least 2");
   return c;
@@ -35,8 +42,10 @@ IpopSettings CmaNeuroEsConfig::ipop() const {
   s.sigma0 = sigma0;
   s.range = meanRange;
   s.restarts = restarts;
+  s.increase = increase;
   s.cma.lambda = lambda;
   s.cma.minSigma = minSigma;
+  s.cma.stallGenerations = stallGenerations;
   return s;
 }
 

@@ -66,9 +66,10 @@ struct CmaEs::State {
 
   // Termination bookkeeping.
   std::vector<double> bestLog, medianLog;  // best and median cost of every generation (Stagnation)
-  std::deque<double> bestHistory;  // best cost of each recent generation
-  std::deque<bool> equalHistory;   // best equal to k-th best, recent generations
+  std::deque<double> bestHistory;          // best cost of each recent generation
+  std::deque<bool> equalHistory;           // best equal to k-th best, recent generations
   CmaEsStop stop = CmaEsStop::None;
+  std::size_t bestAt = 0;  // generation of the last improvement of bestCost
   double bestCost = std::numeric_limits<double>::infinity();
   std::vector<double> best;
 
@@ -91,6 +92,7 @@ struct CmaEs::State {
 
   CmaEsStop checkStop(const std::vector<double>& sortedCosts) const {
     const double worst = sortedCosts.back(), first = sortedCosts.front();
+    if (settings.stallGenerations > 0 && generation - bestAt > settings.stallGenerations) return CmaEsStop::NoProgress;
     // TolFun: this generation's costs and the recent bests within tolFun.
     if (bestHistory.size() >= historyLength()) {
       const auto [lo, hi] = std::minmax_element(bestHistory.begin(), bestHistory.end());
@@ -240,6 +242,7 @@ void CmaEs::tell(std::span<const double> costs) {
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
   if (key(order[0]) < s.bestCost) {
     s.bestCost = key(order[0]);
+    s.bestAt = s.generation;
     const auto first = s.x.begin() + static_cast<std::ptrdiff_t>(order[0] * s.n);
     s.best.assign(first, first + static_cast<std::ptrdiff_t>(s.n));
   }

@@ -191,4 +191,22 @@ TEST(WeightEvolution, CmaEsRestartsWithALargerPopulationWhenStuck) {
   EXPECT_EQ(dynamic_cast<const evo::CmaNeuroEs&>(*alg).strategy().restarts(), 1u);
 }
 
+TEST(WeightEvolution, CmaEsRestartsWhenItsBestStallsForStallGenerations) {
+  // A flat fitness: the best never improves after the first generation, so
+  // StallGenerations = 5 restarts the run after 6 generations, long before
+  // the tutorial's criteria; PopulationIncrease 1 keeps lambda.
+  const evo::Problem p{4, 1, 1.0};
+  auto alg = evo::EvolutionAlgorithmFactory::getEvolutionAlgorithm(
+      "cma-es", {{"StallGenerations", "5"}, {"PopulationIncrease", "1"}}, p, 2);
+  const auto& cma = dynamic_cast<const evo::CmaNeuroEs&>(*alg);
+  for (int g = 0; g < 7; ++g) {
+    EXPECT_EQ(cma.strategy().restarts(), g < 6 ? 0u : 1u) << "generation " << g;
+    const std::size_t n = alg->ask().size();
+    EXPECT_EQ(n, 11u) << "4 + floor(3 ln 14), 14 parameters";
+    alg->tell(std::vector<double>(n, 0.0));
+  }
+  EXPECT_EQ(cma.strategy().restarts(), 1u);
+  EXPECT_EQ(cma.strategy().lastStop(), evo::CmaEsStop::NoProgress);
+}
+
 }  // namespace
