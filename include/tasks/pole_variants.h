@@ -79,6 +79,9 @@ class LiteraturePoleTask final : public Task {
   std::optional<int> generalization(const ann::RTNN& net) const override;
   bool testsChampion() const override { return champion_; }
   Evaluation championTest(const ann::RTNN& net) const override;
+  // x, [x_dot,] theta1, [theta1_dot,] theta2, [theta2_dot,] bias; the output
+  // is "force" (neuron_names.cpp).
+  ann::NeuronNames neuronNames() const override;
 
   const PoleVariantSpec& spec() const { return spec_; }
   const TaskOptions& options() const { return options_; }

@@ -1,6 +1,7 @@
 // Names of the tasks' network inputs and outputs (Task::neuronNames), in the
-// input layouts of pole_balancing.h and xor.h.
+// input layouts of pole_balancing.h, pole_variants.h and xor.h.
 #include "tasks/pole_balancing.h"
+#include "tasks/pole_variants.h"
 #include "tasks/xor.h"
 
 namespace tasks {
@@ -15,6 +16,19 @@ ann::NeuronNames PoleBalancingTask::neuronNames() const {
     names.inputs.push_back(theta);
     if (velocities_) names.inputs.push_back(theta + "_dot");
   }
+  return names;
+}
+
+ann::NeuronNames LiteraturePoleTask::neuronNames() const {
+  ann::NeuronNames names;
+  names.outputs = {"force"};
+  names.inputs = {"x"};
+  if (velocities_) names.inputs.push_back("x_dot");
+  for (const char* theta : {"theta1", "theta2"}) {
+    names.inputs.push_back(theta);
+    if (velocities_) names.inputs.push_back(std::string(theta) + "_dot");
+  }
+  names.inputs.push_back("bias");
   return names;
 }
 

@@ -180,6 +180,12 @@ TEST(PoleVariants, InputsAreTheCodesScaledStateAndTheirBias) {
             (std::array<double, 4>{1.2 / 2.4, 0.1 / 0.52, -0.05 / 0.52, 1.0}));
   EXPECT_EQ(LiteraturePoleTask(true, variant("neat")).problem().inputs, 7u);
   EXPECT_EQ(LiteraturePoleTask(false, variant("cosyne")).problem().inputs, 4u);
+  // Their names, in the same order (annevo report labels the network with them).
+  EXPECT_EQ(LiteraturePoleTask(true, variant("neat")).neuronNames().inputs,
+            (std::vector<std::string>{"x", "x_dot", "theta1", "theta1_dot", "theta2", "theta2_dot", "bias"}));
+  EXPECT_EQ(LiteraturePoleTask(false, variant("cosyne")).neuronNames().inputs,
+            (std::vector<std::string>{"x", "theta1", "theta2", "bias"}));
+  EXPECT_EQ(LiteraturePoleTask(false, variant("neat")).neuronNames().outputs, (std::vector<std::string>{"force"}));
 }
 
 TEST(PoleVariants, ASigmoidOutputMapsToTwentyNewtonsAroundAHalfAndCosyneKeepsAMinimum) {
