@@ -392,12 +392,11 @@ TEST(NeatRun, DifferentSeedsDiffer) {
   EXPECT_FALSE(a->ask()[0].sameNetwork(b->ask()[0]));
 }
 
-TEST(NeatRun, SolvesXorWithSeveralSeeds) {
+TEST(NeatRun, SolvesXorWithSeveralSeedsWithTheShippedDefaults) {
+  // The defaults are the NEAT paper's (sigmoid units, WeightScale 4.9).
   const auto task = tasks::makeTask("xor", {});
-  const evo::ParamMap params = {
-      {"HiddenActivation", "sigmoid"}, {"OutputActivation", "sigmoid"}, {"WeightScale", "4.9"}};
   for (std::uint64_t seed : {1, 2, 3}) {
-    const tasks::RunResult r = testutil::runOnce(*task, "neat", params, seed, 60000);
+    const tasks::RunResult r = testutil::runOnce(*task, "neat", {}, seed, 60000);
     EXPECT_TRUE(r.solved) << "seed " << seed << " best fitness " << r.bestFitness;
     if (r.solved) {
       EXPECT_TRUE(task->evaluate(*r.winner).solved);
