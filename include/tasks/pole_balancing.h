@@ -64,12 +64,29 @@ class PoleBalancingTask final : public Task {
   // x, [x_dot,] theta1, [theta1_dot,] (theta2, [theta2_dot]) in the input
   // layout above; the output is "force" (neuron_names.cpp).
   ann::NeuronNames neuronNames() const override;
+  // longTest "champion" (gruau fitness): evaluate() scores the first 1,000
+  // actions only; championTest() runs successSteps and the generalization test.
+  bool testsChampion() const override { return champion_; }
+  Evaluation championTest(const ann::RTNN& net) const override;
 
   // The 625 starting states of the generalization test (Gruau et al. 1996, as
   // in NEAT's and ESP's code): x, xDot, theta1, theta1Dot each at
   // {0.05, 0.25, 0.5, 0.75, 0.95} of [-2.16, 2.16] m, [-1.35, 1.35] m/s,
   // [-3.6, 3.6] deg, [-8.6, 8.6] deg/s; the short pole upright and at rest.
   static std::array<CartPoleState, kGeneralizationStarts> generalizationStarts();
+  // The test itself for any episode function (start, maxSteps) -> actions
+  // held: the starts holding at least minHeld of kGeneralizationSteps
+  // actions; adds the actions simulated to stepsUsed.
+  template <class Episode>
+  static int countGeneralization(const Episode& episode, std::uint64_t minHeld, std::uint64_t& stepsUsed) {
+    int held = 0;
+    for (const CartPoleState& start : generalizationStarts()) {
+      const std::uint64_t n = episode(start, kGeneralizationSteps);
+      stepsUsed += n + (n < kGeneralizationSteps ? 1 : 0);
+      if (n >= minHeld) ++held;
+    }
+    return held;
+  }
 
   // The standard start: everything zero but theta1 = initialAngleRad.
   CartPoleState startState() const;
@@ -101,7 +118,8 @@ class PoleBalancingTask final : public Task {
   int poles_;
   bool velocities_;
   bool gruau_;
-  TaskOptions options_;
+  TaskOptions options_;  // resolved: every optional set
+  bool champion_ = false;
 };
 
 }  // namespace tasks
