@@ -35,6 +35,10 @@ struct RobotSpec {
   Color color;
   // Empty = the robot type's default outfit (docs/robots.md).
   std::vector<SensorSpec> sensors;
+  // Its controller runs outside swarmsim (annevo-robot through ROS): with
+  // swarmsim --ros the robot's sensors are published and its wheels take
+  // cmd_vel, and its <Controller> elements are not run (docs/real-robot.md).
+  bool external = false;
   int line = 0;
 };
 

@@ -1,7 +1,11 @@
-// swarmsim SDK — what a controller sees of its robot: pose, sensors, actuators
-// (two velocity-controlled wheels) and docking connectors (thesis 5.2.1
-// ControllerComponentBase: "read and write the robot's position and
-// orientation, access the robot's sensors, actuators and connectors").
+// swarmsim SDK — the robot backend: what a controller sees of its robot: pose,
+// named sensors with value ranges and read timestamps, actuators (two
+// velocity-controlled wheels with a speed limit), a clock and docking
+// connectors (thesis 5.2.1 ControllerComponentBase: "read and write the
+// robot's position and orientation, access the robot's sensors, actuators and
+// connectors"). swarmsim's simulated robots implement it, and so does
+// annevo-robot's ROS backend (docs/real-robot.md): a controller written
+// against it cannot tell which one it runs on.
 #pragma once
 
 #include <cstddef>
@@ -29,6 +33,9 @@ class Sensor {
   virtual std::span<const Color> pixels() const { return {}; }
   // The range of every value (infrared [0, 4095], ground and camera [0, 1]).
   virtual ValueRange range() const = 0;
+  // When the latest values were measured, in seconds on the robot's clock
+  // (Robot::clock(): simulated time in swarmsim, the message stamp on ROS).
+  virtual double stamp() const = 0;
 };
 
 class Robot {
@@ -38,7 +45,12 @@ class Robot {
   virtual const std::string& name() const = 0;  // stable id from the scenario
   virtual const std::string& type() const = 0;  // "epuck" | "cubic"
 
-  // Pose of the chassis; setPose teleports the robot (velocities zeroed).
+  // The robot's clock, s: simulated time in swarmsim, ROS time (wall or
+  // /clock) on a robot.
+  virtual double clock() const = 0;
+
+  // Pose of the chassis; setPose teleports the robot (velocities zeroed). A
+  // real robot knows no pose: its backend throws annevo::UserError.
   virtual Pose pose() const = 0;
   virtual void setPose(const Pose& pose) = 0;
   // The pose the scenario (or addRobot) gave; resetPose() = setPose(startPose()).

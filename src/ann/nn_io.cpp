@@ -28,7 +28,6 @@
 #include "ann/nn_io.h"
 
 #include <graphviz/cgraph.h>
-#include <graphviz/gvc.h>
 
 #include <algorithm>
 #include <cctype>
@@ -41,6 +40,7 @@
 #include <cstring>
 #include <fcntl.h>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <stdexcept>
 #include <sys/stat.h>
@@ -57,6 +57,13 @@
 extern "C" int aaglex_destroy(void);
 
 namespace ann {
+
+namespace detail {
+// Lays `g` out with dot and renders it as `format` (png, svg, dot); messages()
+// is what Graphviz reported. nn_render.cpp defines it with libgvc; the weak
+// definition below (no pictures) is what a program without libgvc gets.
+std::string layoutAndRender(Agraph_t* g, const std::string& format, const std::function<std::string()>& messages);
+}  // namespace detail
 
 namespace {
 
@@ -103,33 +110,6 @@ class MessageCapture {
 
 // cgraph's API predates const.
 char* cstr(const char* s) { return const_cast<char*>(s); }
-
-// The one gvc context of the process (call with the lock held). It is never
-// freed on purpose: Graphviz 2.43's pango text plugin keeps a static pointer to
-// a font name owned by the context that measured it last, so freeing a context
-// and laying out with a fresh one reads freed memory (found with ASan). The
-// context stays reachable, so leak checkers do not count it.
-GVC_t* sharedContext() {
-  static GVC_t* gvc = gvContext();
-  return gvc;
-}
-
-struct RenderDataDeleter {
-  void operator()(char* data) const { gvFreeRenderData(data); }
-};
-
-// Frees a layout (gvFreeLayout) before the graph closes.
-class LayoutGuard {
- public:
-  LayoutGuard(GVC_t* gvc, Agraph_t* g) : gvc_(gvc), g_(g) {}
-  ~LayoutGuard() { gvFreeLayout(gvc_, g_); }
-  LayoutGuard(const LayoutGuard&) = delete;
-  LayoutGuard& operator=(const LayoutGuard&) = delete;
-
- private:
-  GVC_t* gvc_;
-  Agraph_t* g_;
-};
 
 // --- what a neuron and a link look like in the file ---------------------------
 
@@ -1028,20 +1008,18 @@ std::string NNOutput::outputToBuffer(const RTNN& net, std::string_view format, b
   if (format == "dot" && !layout) return toDot(net, names);
   std::lock_guard<std::recursive_mutex> lock(graphvizMutex());
   MessageCapture capture;
-  GVC_t* gvc = sharedContext();
-  if (gvc == nullptr) throw std::runtime_error("Graphviz: cannot create a gvc context");
   GraphPtr g = generateGraph(net, names);
-  if (gvLayout(gvc, g.get(), "dot") != 0)
-    throw std::runtime_error("Graphviz dot layout failed: " + capture.messages);
-  LayoutGuard layoutGuard(gvc, g.get());
-  char* data = nullptr;
-  unsigned int length = 0;
-  const std::string fmt(format);
-  const int rc = gvRenderData(gvc, g.get(), fmt.c_str(), &data, &length);
-  const std::unique_ptr<char, RenderDataDeleter> owned(data);
-  if (rc != 0) throw std::runtime_error("Graphviz cannot render " + fmt + ": " + capture.messages);
-  return std::string(data, length);
+  return detail::layoutAndRender(g.get(), std::string(format), [&] { return capture.messages; });
 }
+
+namespace detail {
+// Without nn_render.cpp (the robot build links no libgvc): no pictures.
+__attribute__((weak)) std::string layoutAndRender(Agraph_t*, const std::string& format,
+                                                  const std::function<std::string()>&) {
+  throw annevo::UserError("this program was built without the Graphviz layout library (libgvc); it cannot write " +
+                          format + " pictures, only .dot files");
+}
+}  // namespace detail
 
 void NNOutput::outputToFile(const RTNN& net, const std::string& path, std::string_view format, bool layout,
                             const NeuronNames& names) {

@@ -4,4 +4,4 @@
 file(GLOB CONTROLLERS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(controllers STATIC ${CONTROLLERS_SOURCES})
 target_include_directories(controllers PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(controllers PUBLIC annevo_sdk evo rtnn)
+target_link_libraries(controllers PUBLIC annevo_sdk evo rtnn_base)

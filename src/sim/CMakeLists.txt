@@ -6,14 +6,12 @@
 #   swarmsim       the command
 include(GNUInstallDirs)
 file(GLOB SWARMSIM_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM SWARMSIM_CORE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/render.cpp)
+list(REMOVE_ITEM SWARMSIM_CORE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/render.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/config.cpp ${CMAKE_CURRENT_SOURCE_DIR}/ros_bridge.cpp)
 add_library(swarmsim_core STATIC ${SWARMSIM_CORE_SOURCES})
 target_include_directories(swarmsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarmsim_core PUBLIC annevo_sdk PRIVATE PkgConfig::ODE tinyxml2::tinyxml2 ${CMAKE_DL_LIBS} Threads::Threads)
-# Plugin search path baked in at build time: the build tree's plugin folders,
-# then the install prefix's lib folder (docs/scenario-format.md).
-target_compile_definitions(swarmsim_core PRIVATE
-  SWARMSIM_BUILTIN_PLUGIN_DIRS="${PROJECT_BINARY_DIR}/src/components:${PROJECT_BINARY_DIR}/src/controllers:${PROJECT_BINARY_DIR}/lib:${CMAKE_INSTALL_FULL_LIBDIR}")
+# Scenario files: annevo_scenario (src/robot/CMakeLists.txt, shared with annevo-robot).
+target_link_libraries(swarmsim_core PUBLIC annevo_sdk annevo_scenario PRIVATE PkgConfig::ODE ${CMAKE_DL_LIBS} Threads::Threads)
 # ODE types stay inside src/sim; tests and benchmarks that need them link ODE themselves.
 target_link_libraries(swarmsim_core INTERFACE PkgConfig::ODE)
 
@@ -26,6 +24,12 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
   add_executable(swarmsim main.cpp)
   target_link_libraries(swarmsim PRIVATE swarmsim_core annevo_cli Threads::Threads)
+  if(ANNEVO_HAVE_ROS)
+    # swarmsim --ros: the simulated robots on ROS topics (docs/real-robot.md).
+    target_sources(swarmsim PRIVATE ros_bridge.cpp)
+    target_link_libraries(swarmsim PRIVATE annevo_ros)
+    target_compile_definitions(swarmsim PRIVATE SWARMSIM_HAVE_ROS=1)
+  endif()
   if(TARGET swarmsim_render)
     target_link_libraries(swarmsim PRIVATE swarmsim_render)
     target_compile_definitions(swarmsim PRIVATE SWARMSIM_HAVE_RENDER=1)

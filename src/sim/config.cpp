@@ -109,7 +109,8 @@ std::vector<ParamSpec> robotSpecs() {
           ParamSpec::real("x", 0, -kCoordinate, kCoordinate, "start position, m"),
           ParamSpec::real("y", 0, -kCoordinate, kCoordinate, "start position, m"),
           ParamSpec::real("yaw", 0, -kYaw, kYaw, "start heading, degrees"),
-          ParamSpec::color("color", {0.5, 0.5, 0.5}, "body colour (default: the model's)")};
+          ParamSpec::color("color", {0.5, 0.5, 0.5}, "body colour (default: the model's)"),
+          ParamSpec::boolean("external", false, "its controller runs outside (swarmsim --ros, annevo-robot)")};
 }
 
 std::vector<ParamSpec> pluginSpecs() {
@@ -127,7 +128,7 @@ std::vector<ParamSpec> controllerSpecs() {
 
 class Parser {
  public:
-  Parser(Scenario& s) : s_(s) {}
+  Parser(Scenario& s, bool resolvePlugins) : s_(s), resolvePlugins_(resolvePlugins) {}
 
   annevo::UserError error(const XMLElement* e, const std::string& what) const {
     return annevo::UserError(what, s_.file, e ? e->GetLineNum() : 0);
@@ -246,6 +247,7 @@ class Parser {
     r.pose.x = a.getDouble("x");
     r.pose.y = a.getDouble("y");
     r.pose.yaw = a.getDouble("yaw") * M_PI / 180.0;
+    r.external = a.getBool("external");
     if (a.wasGiven("color")) {
       r.hasColor = true;
       r.color = color(a.getColor("color"));
@@ -282,6 +284,7 @@ class Parser {
     std::map<std::string, int> lines;
     params(e, p.params, lines);
     const std::string joined = p.path.empty() ? p.name : (fs::path(p.path) / p.name).string();
+    if (!resolvePlugins_) return;  // a robot file: the controllers are linked in
     p.resolvedPath = resolvePluginPath(joined, s_.dir);
     if (p.resolvedPath.empty()) throw missingPlugin(s_.file, p.line, joined, s_.dir);
     s_.plugins.push_back(p);
@@ -300,7 +303,7 @@ class Parser {
     c.className = a.getString("class");
     c.robotToControl = a.getString("robotToControl");
     params(e, c.params, c.paramLines);
-    resolveControllerType(c, s_.dir, s_.file);
+    if (resolvePlugins_) resolveControllerType(c, s_.dir, s_.file);
     s_.controllers.push_back(c);
   }
 
@@ -355,6 +358,7 @@ class Parser {
 
  private:
   Scenario& s_;
+  bool resolvePlugins_;
 };
 
 }  // namespace
@@ -427,7 +431,7 @@ void GetConfig::parseString(const std::string& xml, const std::string& file, con
     std::string msg = doc.ErrorStr() ? doc.ErrorStr() : "malformed XML";
     throw annevo::UserError("XML syntax error: " + msg + "; expected well-formed XML", file, doc.ErrorLineNum());
   }
-  Parser(s).document(doc);
+  Parser(s, resolvePlugins_).document(doc);
   scenario_ = std::move(s);
 }
 

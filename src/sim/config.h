@@ -79,8 +79,13 @@ class GetConfig {
   const std::vector<ControllerSpec>& controllers() const { return scenario_.controllers; }
   const std::vector<PluginSpec>& plugins() const { return scenario_.plugins; }
 
+  // false: <Plugin> and Plugin:PATH are read but no library is looked for
+  // (annevo-robot, whose controllers are linked in). Default true.
+  void setResolvePlugins(bool on) { resolvePlugins_ = on; }
+
  private:
   Scenario scenario_;
+  bool resolvePlugins_ = true;
 };
 
 // Checks a controller's type once (Scripted, Plugin:PATH, or "" with a class

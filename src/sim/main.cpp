@@ -3,13 +3,17 @@
 //
 //   swarmsim SCENARIO.xml [--seconds T | --steps N] [--seed S] [--output DIR]
 //            [--trace FILE.csv] [--scene-every K] [--gui] [--screenshot FILE]
-//            [--screenshot-every K DIR] [--rays] [--quiet]
+//            [--screenshot-every K DIR] [--rays] [--quiet] [--ros [--ros-timeout S]]
+//
+// --ros (when built with ROS 1): the robots marked external="true" are run by
+// controllers outside, through ROS topics at simulated time (ros_bridge.h).
 //
 // Exit codes: 0 success, 2 a user mistake (scenario, flag; message names
 // file:line), 3 an internal error.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -31,6 +35,11 @@
 #ifdef SWARMSIM_HAVE_RENDER
 #include "render.h"
 #endif
+#ifdef SWARMSIM_HAVE_ROS
+#include <ros/init.h>
+
+#include "ros_bridge.h"
+#endif
 
 namespace fs = std::filesystem;
 
@@ -48,6 +57,8 @@ struct Options {
   std::vector<std::string> screenshotEvery;
   std::uint64_t sceneEvery = 0;
   bool gui = false, quiet = false, rays = false;
+  bool ros = false;
+  double rosTimeout = 10;
 };
 
 std::string defaultOutputDir(std::uint64_t seed) {
@@ -157,7 +168,22 @@ int run(const Options& o) {
 
   sim::GetConfig config;
   config.parseFile(o.scenario);
-  const sim::Scenario& scenario = config.scenario();
+  sim::Scenario scenario = config.scenario();
+  std::vector<std::string> external;
+  for (const auto& r : scenario.robots)
+    if (r.external) external.push_back(r.name);
+  if (o.ros) {
+#ifndef SWARMSIM_HAVE_ROS
+    throw annevo::UserError("this swarmsim was built without ROS 1 (libroscpp-dev); --ros is unavailable");
+#endif
+    if (external.empty())
+      throw annevo::UserError("--ros: no <Robot external=\"true\">; expected at least one robot controlled from outside",
+                              o.scenario);
+    // Their controllers run outside (annevo-robot).
+    std::erase_if(scenario.controllers, [&](const sim::ControllerSpec& c) {
+      return std::find(external.begin(), external.end(), c.robotToControl) != external.end();
+    });
+  }
   const std::uint64_t seed = o.seed.value_or(scenario.world.seed);
   const std::string outputDir = o.output.empty() ? defaultOutputDir(seed) : o.output;
   std::error_code ec;
@@ -175,6 +201,13 @@ int run(const Options& o) {
 
   sim::Simulation simulation(scenario, sim::RunOptions{outputDir, seed});
   if (o.rays) simulation.recordRays(true);
+#ifdef SWARMSIM_HAVE_ROS
+  if (o.ros) {
+    auto bridge = std::make_unique<sim::RosBridge>(simulation.gameManager(), external, o.rosTimeout, o.scenario);
+    bridge->waitForControllers();
+    simulation.gameManager().addComponent(std::move(bridge));
+  }
+#endif
   std::optional<Trace> trace;
   if (!o.trace.empty()) {
     trace.emplace(o.trace);
@@ -253,6 +286,11 @@ int run(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef SWARMSIM_HAVE_ROS
+  // ROS takes its NAME:=NEW remappings (and __master, __name) out of argv; it
+  // contacts no master before --ros needs one.
+  ros::init(argc, argv, "swarmsim", ros::init_options::NoSigintHandler);
+#endif
   using annevo::ParamSpec;
   CLI::App app{"swarmsim: the annevo simulator host (ODE physics, OpenSceneGraph pictures, XML scenarios, plugins)"};
   Options o;
@@ -275,8 +313,13 @@ int main(int argc, char** argv) {
       ->type_name("K DIR");
   app.add_flag("--rays", o.rays, "Draw sensor rays in pictures");
   app.add_flag("--quiet", o.quiet, "No progress line or summary");
-  bool list = false;
-  app.add_flag("--list-controllers", list,
+  app.add_flag("--ros", o.ros,
+               "Robots with external=\"true\" take their controller from ROS topics, at simulated time "
+               "(docs/real-robot.md)");
+  app.add_option("--ros-timeout", o.rosTimeout,
+                 "Wall seconds to wait for a controller to connect or answer a tick (default 10)")
+      ->check(CLI::Range(0.001, 3600.0));
+XX, list,
                "List the controller types of the scenario's plugins (or of libann.so) with their parameters");
   return annevo::cli::runMain("swarmsim", app, argc, argv, [&] {
     if (list) return listControllers(o.scenario);

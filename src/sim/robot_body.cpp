@@ -203,8 +203,12 @@ void RobotBody::dirToWorld(const Vec3& local, dVector3 out) const {
   dBodyVectorToWorld(chassis_, local.x, local.y, local.z, out);
 }
 
-void RobotBody::updateSensors(annevo::Rng& rng, std::uint64_t tick) {
-  for (auto& s : sensors_) s->update(world_, *this, rng, tick);
+void RobotBody::updateSensors(annevo::Rng& rng, std::uint64_t tick, double time) {
+  clock_ = time;
+  for (auto& s : sensors_) {
+    s->update(world_, *this, rng, tick);
+    s->setStamp(time);
+  }
 }
 
 bool RobotBody::connect(std::size_t index) {

@@ -56,6 +56,8 @@ class SensorImpl : public Sensor {
   const std::string& name() const override { return name_; }
   const std::string& kind() const override { return kind_; }
   const std::vector<double>& values() const override { return values_; }
+  double stamp() const override { return stamp_; }
+  void setStamp(double time) { stamp_ = time; }
   virtual void update(PhysicsWorld& world, const RobotBody& robot, annevo::Rng& rng, std::uint64_t tick) = 0;
   virtual void appendRays(std::vector<SensorRay>&) const {}
   bool recordRays = false;
@@ -63,6 +65,7 @@ class SensorImpl : public Sensor {
  protected:
   std::string name_, kind_;
   std::vector<double> values_;
+  double stamp_ = 0.0;
 };
 
 // Throws annevo::UserError (with spec.line) for a bad sensor type or setting.
@@ -75,6 +78,7 @@ class RobotBody : public Robot {
 
   const std::string& name() const override { return name_; }
   const std::string& type() const override { return model_.type; }
+  double clock() const override { return clock_; }
   Pose pose() const override;
   void setPose(const Pose& pose) override;
   Pose startPose() const override { return start_; }
@@ -94,7 +98,8 @@ class RobotBody : public Robot {
   // Host side.
   void setPeers(const std::vector<std::unique_ptr<RobotBody>>* peers) { peers_ = peers; }
   void applyActuators();
-  void updateSensors(annevo::Rng& rng, std::uint64_t tick);
+  // Reads every sensor at `tick`, simulated time `time` (the robot's clock).
+  void updateSensors(annevo::Rng& rng, std::uint64_t tick, double time);
   void releaseConnectors();
   int serial() const { return serial_; }
   dBodyID chassis() const { return chassis_; }
@@ -124,6 +129,7 @@ class RobotBody : public Robot {
   dGeomID casterF_ = nullptr, casterB_ = nullptr;
   dJointID hingeL_ = nullptr, hingeR_ = nullptr;
   double targetLeft_ = 0.0, targetRight_ = 0.0;
+  double clock_ = 0.0;
   std::vector<std::unique_ptr<SensorImpl>> sensors_;
   std::vector<Link> links_;
   const std::vector<std::unique_ptr<RobotBody>>* peers_ = nullptr;

@@ -20,6 +20,7 @@ void hashBytes(std::uint64_t& h, const void* data, std::size_t n) {
 void Scene::build(const WorldSpec& world, const MapSpec& map) {
   destroy();
   world_ = std::make_unique<PhysicsWorld>(world, map);
+  timeStep_ = world.timeStep;
 }
 
 void Scene::destroy() {
@@ -40,7 +41,7 @@ RobotBody& Scene::addRobot(const RobotSpec& spec, const std::string& file, std::
   auto body = std::make_unique<RobotBody>(*world_, *model, spec, nextSerial_++, file);
   body->setPeers(&bodies_);
   body->setRecordRays(recordRays_);
-  body->updateSensors(noise_, tick);
+  body->updateSensors(noise_, tick, static_cast<double>(tick) * timeStep_);
   bodies_.push_back(std::move(body));
   return *bodies_.back();
 }
@@ -70,13 +71,13 @@ void Scene::reset(std::uint64_t tick) {
     r->setWheelSpeeds(0, 0);
   }
   world_->resetMapBodies();
-  for (auto& r : bodies_) r->updateSensors(noise_, tick);
+  for (auto& r : bodies_) r->updateSensors(noise_, tick, static_cast<double>(tick) * timeStep_);
 }
 
 void Scene::advance(double dt, std::uint64_t newTick) {
   for (auto& r : bodies_) r->applyActuators();
   world_->step(dt);
-  for (auto& r : bodies_) r->updateSensors(noise_, newTick);
+  for (auto& r : bodies_) r->updateSensors(noise_, newTick, static_cast<double>(newTick) * timeStep_);
 }
 
 void Scene::recordRays(bool on) {

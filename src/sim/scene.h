@@ -54,6 +54,7 @@ class Scene {
  private:
   annevo::Rng noise_;
   std::unique_ptr<PhysicsWorld> world_;
+  double timeStep_ = 0.01;  // s, of the world built last (the sensors' stamps)
   std::vector<std::unique_ptr<RobotBody>> bodies_;
   int nextSerial_ = 0;
   bool recordRays_ = false;

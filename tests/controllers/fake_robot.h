@@ -20,6 +20,7 @@ class FakeSensor : public sim::Sensor {
   sim::ValueRange range() const override {
     return kind_ == "infrared" ? sim::ValueRange{0, 4095} : sim::ValueRange{0, 1};
   }
+  double stamp() const override { return 0.0; }
 
  private:
   std::string name_, kind_;
@@ -35,6 +36,7 @@ class FakeRobot : public sim::Robot {
  public:
   const std::string& name() const override { return name_; }
   const std::string& type() const override { return type_; }
+  double clock() const override { return 0.0; }
   sim::Pose pose() const override { return pose_; }
   void setPose(const sim::Pose& p) override { pose_ = p; }
   sim::Pose startPose() const override { return {}; }
