@@ -111,14 +111,14 @@ int run(const Options& o) {
   const double eps = dt * 1e-3;
 
   try {
-    // The first readings of every sensor (and, on simulated time, the clock).
+    // The first readings of every sensor (simulated time may start at 0, so
+    // the clock is waited for at the next step).
     const ros::WallTime start = ros::WallTime::now();
-    while (!backend.allSensorsSeen() || (o.simTime && ros::Time::now().isZero())) {
+    while (!backend.allSensorsSeen()) {
       watchdog.check();
       if ((ros::WallTime::now() - start).toSec() > o.wait)
-        throw LinkFault{std::string(backend.allSensorsSeen() ? "no /clock" : "no reading of every sensor") +
-                        " within " + annevo::numberText(o.wait) + " s (topics: " + backend.topics().front().first +
-                        " ...)"};
+        throw LinkFault{"no reading of every sensor within " + annevo::numberText(o.wait) + " s (topics: " +
+                        backend.topics().front().first + " ...)"};
       spinFor(0.001);
     }
     const double t0 = backend.oldestStamp();

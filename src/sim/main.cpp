@@ -319,7 +319,8 @@ int main(int argc, char** argv) {
   app.add_option("--ros-timeout", o.rosTimeout,
                  "Wall seconds to wait for a controller to connect or answer a tick (default 10)")
       ->check(CLI::Range(0.001, 3600.0));
-XX, list,
+  bool list = false;
+  app.add_flag("--list-controllers", list,
                "List the controller types of the scenario's plugins (or of libann.so) with their parameters");
   return annevo::cli::runMain("swarmsim", app, argc, argv, [&] {
     if (list) return listControllers(o.scenario);

@@ -3,6 +3,7 @@
 
 #include <ros/ros.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "annevo/error.h"
@@ -12,6 +13,10 @@
 namespace sim {
 
 namespace topics = robot::ros_topics;
+
+// Wall seconds a controller has at least to connect (ROS start-up is slow on
+// a loaded machine).
+constexpr double kConnectSeconds = 30.0;
 
 struct RosBridge::Impl {
   struct Link {
@@ -86,9 +91,10 @@ void RosBridge::waitForControllers() {
       return std::string();
     };
     for (std::string missing = connected(); !missing.empty(); missing = connected()) {
-      if ((ros::WallTime::now() - start).toSec() > impl_->timeout)
+      if ((ros::WallTime::now() - start).toSec() > std::max(impl_->timeout, kConnectSeconds))
         throw annevo::UserError("--ros: robot '" + l->robot->name() + "': no controller connected to " + missing +
-                                " within " + annevo::numberText(impl_->timeout) + " s (start annevo-robot)");
+                                " within " + annevo::numberText(std::max(impl_->timeout, kConnectSeconds)) +
+                                " s (start annevo-robot)");
       ros::spinOnce();
       ros::WallDuration(0.002).sleep();
     }
