@@ -79,6 +79,8 @@ RobotHost::RobotHost(sim::Robot& backend, const RobotFile& file, const std::stri
   b.robot = &robot_;
   b.name = spec.name;
   b.params = spec.params;
+  // annevo-robot links no Graphviz layout library: best.dot, no best.png.
+  if (spec.className == "RobotController") b.params.try_emplace("savePng", "false");
   b.paramLines = spec.paramLines;
   b.outputDir = outputDir_;
   b.seed = annevo::deriveSeed(runSeed, {sim::nameHash("controller"), sim::nameHash(spec.name)});
