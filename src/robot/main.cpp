@@ -59,8 +59,7 @@ class Watchdog {
     const ros::WallTime now = ros::WallTime::now();
     if (now >= nextMaster_) {
       nextMaster_ = now + ros::WallDuration(0.5);
-      if (!ros::master::check())
-        throw LinkFault{"the ROS master at " + ros::master::getURI() + " does not answer"};
+      if (!ros::master::check()) throw LinkFault{"the ROS master at " + ros::master::getURI() + " does not answer"};
     }
     if (now >= nextTypes_) {
       nextTypes_ = now + ros::WallDuration(1.0);
@@ -117,8 +116,8 @@ int run(const Options& o) {
     while (!backend.allSensorsSeen()) {
       watchdog.check();
       if ((ros::WallTime::now() - start).toSec() > o.wait)
-        throw LinkFault{"no reading of every sensor within " + annevo::numberText(o.wait) + " s (topics: " +
-                        backend.topics().front().first + " ...)"};
+        throw LinkFault{"no reading of every sensor within " + annevo::numberText(o.wait) +
+                        " s (topics: " + backend.topics().front().first + " ...)"};
       spinFor(0.001);
     }
     const double t0 = backend.oldestStamp();

@@ -23,9 +23,9 @@ RobotFile readRobotFile(const std::string& file, const std::string& robotName) {
     for (const auto& r : robots)
       if (r.name == robotName) chosen = &r;
     if (!chosen)
-      throw annevo::UserError("--robot " + robotName + ": no such <Robot>; expected one of: " +
-                                  (names.empty() ? "(no robots)" : names),
-                              file);
+      throw annevo::UserError(
+          "--robot " + robotName + ": no such <Robot>; expected one of: " + (names.empty() ? "(no robots)" : names),
+          file);
   } else if (robots.size() == 1) {
     chosen = &robots.front();
   } else {
@@ -65,9 +65,10 @@ RobotHost::RobotHost(sim::Robot& backend, const RobotFile& file, const std::stri
 
   const sim::ControllerSpec& spec = file.controller;
   if (spec.type == "Scripted" || spec.className == "Scripted")
-    throw annevo::UserError("controller '" + spec.name +
-                                "': the Scripted type exists only in swarmsim; expected class RobotController or AnnDriver",
-                            file_, spec.line);
+    throw annevo::UserError(
+        "controller '" + spec.name +
+            "': the Scripted type exists only in swarmsim; expected class RobotController or AnnDriver",
+        file_, spec.line);
   const ControllerType* type = controllerType(spec.className);
   if (!type)
     throw annevo::UserError("controller '" + spec.name + "': class '" + spec.className +

@@ -24,8 +24,8 @@ namespace robot {
 // scenario file (docs/scenario-format.md) of which the <World>, one <Robot>
 // and its <Controller> are used.
 struct RobotFile {
-  sim::Scenario scenario;       // the whole file, as read (plugins not looked for)
-  sim::RobotSpec robot;         // the robot chosen
+  sim::Scenario scenario;          // the whole file, as read (plugins not looked for)
+  sim::RobotSpec robot;            // the robot chosen
   sim::ControllerSpec controller;  // its controller
 };
 // Reads `file` and picks robot `robotName` ("" = the file's only robot, or its

@@ -44,8 +44,7 @@ RobotGeometry robotGeometry(const sim::RobotSpec& spec, const std::string& file)
 // One sensor group fed by its topics.
 class RosRobot::TopicSensor : public sim::Sensor {
  public:
-  TopicSensor(ros::NodeHandle& node, const sim::SensorSpec& spec, const std::string& robotName,
-              const std::string& file)
+  TopicSensor(ros::NodeHandle& node, const sim::SensorSpec& spec, const std::string& robotName, const std::string& file)
       : name_(spec.name), kind_(spec.type) {
     const annevo::ParamOrigin origin{"<Sensor type=\"" + spec.type + "\">", file, spec.line, {}, "attribute", {}};
     std::vector<ParamSpec> specs;
@@ -77,25 +76,26 @@ class RosRobot::TopicSensor : public sim::Sensor {
       range_ = {0.0, 4095.0};
     } else {
       const int channels = kind_ == "camera" ? 3 : 1;
-      const std::size_t n = kind_ == "camera" ? static_cast<std::size_t>(known.getInt("pixels")) * 3
-                                              : known.getList("offsets").size();
+      const std::size_t n =
+          kind_ == "camera" ? static_cast<std::size_t>(known.getInt("pixels")) * 3 : known.getList("offsets").size();
       values_.assign(n, 0.0);
       stamps_.assign(1, -std::numeric_limits<double>::infinity());
       if (kind_ == "camera") pixels_.assign(n / 3, sim::Color{});
-      subs_.push_back(node.subscribe<ros_topics::Image>(
-          kind_ == "camera" ? ros_topics::kCamera : ros_topics::kFloor, 10,
-          [this, channels](const ros_topics::Image::ConstPtr& m) {
-            std::vector<double> v;
-            std::string error;
-            std::lock_guard<std::mutex> lock(mutex_);
-            if (!ros_topics::imageValues(*m, channels, values_.size(), v, error)) {
-              error_ = subs_.front().getTopic() + ": expected " + error;
-              return;
-            }
-            values_ = v;
-            for (std::size_t p = 0; p < pixels_.size(); ++p) pixels_[p] = {v[3 * p], v[3 * p + 1], v[3 * p + 2]};
-            stamps_[0] = m->header.stamp.toSec();
-          }));
+      subs_.push_back(
+          node.subscribe<ros_topics::Image>(kind_ == "camera" ? ros_topics::kCamera : ros_topics::kFloor, 10,
+                                            [this, channels](const ros_topics::Image::ConstPtr& m) {
+                                              std::vector<double> v;
+                                              std::string error;
+                                              std::lock_guard<std::mutex> lock(mutex_);
+                                              if (!ros_topics::imageValues(*m, channels, values_.size(), v, error)) {
+                                                error_ = subs_.front().getTopic() + ": expected " + error;
+                                                return;
+                                              }
+                                              values_ = v;
+                                              for (std::size_t p = 0; p < pixels_.size(); ++p)
+                                                pixels_[p] = {v[3 * p], v[3 * p + 1], v[3 * p + 2]};
+                                              stamps_[0] = m->header.stamp.toSec();
+                                            }));
       range_ = {0.0, 1.0};
     }
     for (const auto& s : subs_) topics_.push_back(s.getTopic());

@@ -25,15 +25,14 @@ Range rangeMessage(double raw, ros::Time stamp, const std::string& frame) {
   m.header.stamp = stamp;
   m.header.frame_id = frame.c_str();
   m.radiation_type = Range::INFRARED;
-  m.field_of_view = 0.26f;                                       // the driver's, about 15 degrees
+  m.field_of_view = 0.26f;                                            // the driver's, about 15 degrees
   m.min_range = static_cast<float>(kRangeScale / std::sqrt(4095.0));  // the nearest reading, 7.8 mm
   m.max_range = static_cast<float>(kRangeScale);                      // reading 1
   m.range = rangeOfReading(raw);
   return m;
 }
 
-Image imageMessage(const std::vector<double>& values, int channels, ros::Time stamp,
-                                const std::string& frame) {
+Image imageMessage(const std::vector<double>& values, int channels, ros::Time stamp, const std::string& frame) {
   Image m;
   m.header.stamp = stamp;
   m.header.frame_id = frame.c_str();
@@ -50,8 +49,7 @@ Image imageMessage(const std::vector<double>& values, int channels, ros::Time st
   return m;
 }
 
-bool imageValues(const Image& image, int channels, std::size_t count, std::vector<double>& out,
-                 std::string& error) {
+bool imageValues(const Image& image, int channels, std::size_t count, std::vector<double>& out, std::string& error) {
   const std::size_t pixels = static_cast<std::size_t>(image.width) * image.height;
   if (pixels * static_cast<std::size_t>(channels) != count) {
     error = "an image of " + std::to_string(count / static_cast<std::size_t>(channels)) + " pixels, got " +

@@ -61,11 +61,9 @@ Range rangeMessage(double raw, ros::Time stamp, const std::string& frame);
 // Camera (rgb, 3 values a pixel) and ground sensors (1 value a sensor): one
 // image row, values in [0, 1] as 32-bit floats ("32FC3", "32FC1"); a camera
 // image may also come as "rgb8" (the driver's), read as value / 255.
-Image imageMessage(const std::vector<double>& values, int channels, ros::Time stamp,
-                                const std::string& frame);
+Image imageMessage(const std::vector<double>& values, int channels, ros::Time stamp, const std::string& frame);
 // The values of `image`, or an error text naming what was expected.
-bool imageValues(const Image& image, int channels, std::size_t count, std::vector<double>& out,
-                 std::string& error);
+bool imageValues(const Image& image, int channels, std::size_t count, std::vector<double>& out, std::string& error);
 
 // Differential drive: wheel angular speeds (rad/s, + forward) and the Twist
 // (linear.x m/s, angular.z rad/s, counter-clockwise +) for wheel radius r and

@@ -67,13 +67,12 @@ RosBridge::RosBridge(GameManager& gm, const std::vector<std::string>& robots, do
       link->sensors.emplace_back(&s, std::move(pubs));
     }
     Impl::Link* l = link.get();
-    link->cmd = link->node.subscribe<topics::Twist>(
-        topics::kCmdVel, 10, [l](const topics::Twist::ConstPtr& m) {
-          const auto [left, right] = topics::wheelsOfTwist(*m, l->robot->wheelRadius(), l->robot->axleLength());
-          l->robot->setWheelSpeeds(left, right);
-          ++l->commands;
-          l->waiting = true;
-        });
+    link->cmd = link->node.subscribe<topics::Twist>(topics::kCmdVel, 10, [l](const topics::Twist::ConstPtr& m) {
+      const auto [left, right] = topics::wheelsOfTwist(*m, l->robot->wheelRadius(), l->robot->axleLength());
+      l->robot->setWheelSpeeds(left, right);
+      ++l->commands;
+      l->waiting = true;
+    });
     impl_->links.push_back(std::move(link));
   }
 }
