@@ -49,5 +49,5 @@ endif()
 # build/nosim and checks with ldd and nm that nothing links ODE or OSG.
 if(ANNEVO_BUILD_SIM)
   add_test(NAME nosim_build COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_nosim.sh ${PROJECT_BINARY_DIR}/nosim)
-  set_tests_properties(nosim_build PROPERTIES LABELS nosim TIMEOUT 900 COST 10000)  # start it first: it builds
+  set_tests_properties(nosim_build PROPERTIES LABELS nosim TIMEOUT 1800 COST 10000)  # start it first: it builds
 endif()
