@@ -12,7 +12,7 @@ build=${1:-$root/build-nosim}
 cmake -S "$root" -B "$build" -G Ninja -DANNEVO_BUILD_SIM=OFF -DANNEVO_BUILD_TESTS=OFF -DANNEVO_BUILD_BENCH=OFF >/dev/null
 cmake --build "$build" -j"$(nproc)" >/dev/null
 status=0
-for lib in src/annevo/libannevo_core.a src/ann/librtnn.a src/evo/libevo.a src/tasks/libtasks.a \
+for lib in src/annevo/libannevo_core.a src/ann/librtnn_base.a src/evo/libevo.a src/tasks/libtasks.a \
            src/controllers/libcontrollers.a src/tools/annevo src/robot/annevo-robot; do
   [ -e "$build/$lib" ] || { echo "check_nosim: $lib was not built" >&2; status=1; }
 done
