@@ -14,8 +14,8 @@ endfunction()
 
 annevo_test_folder(annevo annevo_core)
 annevo_test_folder(ann rtnn)
-annevo_test_folder(evo evo tasks)
-annevo_test_folder(tasks tasks)
+annevo_test_folder(evo evo tasks rtnn)
+annevo_test_folder(tasks tasks rtnn)
 annevo_test_folder(tools rtnn)
 # The exported C (annevo net export), compiled with the system's C compilers.
 annevo_test_folder(export rtnn)
@@ -26,6 +26,9 @@ if(ANNEVO_BUILD_SIM)
   endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/controllers/CMakeLists.txt)
     add_subdirectory(controllers)
+  endif()
+  if(ANNEVO_HAVE_ROS)
+    add_subdirectory(ros)
   endif()
 endif()
 # libFuzzer target for the .dot reader, when clang is the compiler.
@@ -46,5 +49,5 @@ endif()
 # build/nosim and checks with ldd and nm that nothing links ODE or OSG.
 if(ANNEVO_BUILD_SIM)
   add_test(NAME nosim_build COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_nosim.sh ${PROJECT_BINARY_DIR}/nosim)
-  set_tests_properties(nosim_build PROPERTIES LABELS nosim TIMEOUT 900 COST 10000)  # start it first: it builds
+  set_tests_properties(nosim_build PROPERTIES LABELS nosim TIMEOUT 1800 COST 10000)  # start it first: it builds
 endif()
