@@ -13,7 +13,7 @@ namespace ann::detail {
 
 namespace {
 
-// The one gvc context of the process (called with nn_io.cpp's Graphviz lock
+// The one gvc context of the process (called with dot_common.h's Graphviz lock
 // held). It is never freed on purpose: Graphviz 2.43's pango text plugin keeps
 // a static pointer to a font name owned by the context that measured it last,
 // so freeing a context and laying out with a fresh one reads freed memory

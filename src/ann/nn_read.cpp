@@ -1,19 +1,5 @@
-// NNOutput / NNInput: RTNN <-> Graphviz (thesis 5.3.1; schema in docs/dot-format.md).
+// NNInput: Graphviz -> RTNN (thesis 5.3.1; schema in docs/dot-format.md).
 //
-// Writing (NNOutput):
-//  1. toDot() prints the canonical text directly: graph attributes, one
-//     subgraph per neuron type (clusters for inputs and outputs, a plain
-//     subgraph for hidden) holding its neurons in RTNN::neurons() order, then
-//     the links in RTNN::links() order, each with its position (order).
-//     Numbers are the shortest round-trip decimals of std::to_chars, so the
-//     bytes depend only on the network (and the names of its inputs and
-//     outputs). Invisible layout edges chain the inputs, and the outputs,
-//     from the last to the first: with remincross=false, dot then draws each
-//     group top to bottom in id order instead of shuffling it to save
-//     crossings.
-//  2. generateGraph() builds the same graph through the cgraph API; PNG, SVG and
-//     laid-out dot are rendered from it with gvLayout("dot") + gvRenderData.
-// Reading (NNInput):
 //  1. Reject what cgraph cannot be trusted with: empty text, NUL bytes, edges
 //     with a subgraph endpoint ("{a b} -> {c d}" creates |a|*|b| edges from a
 //     few bytes, a memory bomb).
@@ -24,9 +10,6 @@
 //  3. Copy names and attributes into plain structs, close the graph, then
 //     validate everything (types, counts, ids, activations, numbers, links
 //     R1-R3, neuron and link order) and build the RTNN in that order.
-// cgraph and gvc keep global state, so one recursive mutex guards every call.
-#include "ann/nn_io.h"
-
 #include <graphviz/cgraph.h>
 
 #include <algorithm>
@@ -38,18 +21,15 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fcntl.h>
-#include <filesystem>
-#include <functional>
 #include <mutex>
 #include <stdexcept>
-#include <sys/stat.h>
-#include <unistd.h>
 #include <unordered_map>
 #include <utility>
 #include <vector>
 
 #include "annevo/error.h"
+#include "ann/nn_io.h"
+#include "dot_common.h"
 
 // cgraph's flex scanner (prefix "aag"): yylex_destroy frees the scanner's
 // buffers and resets its globals, including the start condition. Exported by
@@ -58,224 +38,12 @@ extern "C" int aaglex_destroy(void);
 
 namespace ann {
 
-namespace detail {
-// Lays `g` out with dot and renders it as `format` (png, svg, dot); messages()
-// is what Graphviz reported. nn_render.cpp defines it with libgvc; the weak
-// definition below (no pictures) is what a program without libgvc gets.
-std::string layoutAndRender(Agraph_t* g, const std::string& format, const std::function<std::string()>& messages);
-}  // namespace detail
+using dot::cstr;
+using dot::graphvizMutex;
+using dot::MessageCapture;
+using dot::printable;
 
 namespace {
-
-// --- the Graphviz lock and message capture -------------------------------------
-
-std::recursive_mutex& graphvizMutex() {
-  static std::recursive_mutex mutex;
-  return mutex;
-}
-
-// Messages cgraph/gvc reported since the capture began (guarded by the lock).
-std::string* capturedMessages = nullptr;
-
-int captureMessage(char* message) {
-  if (capturedMessages != nullptr && message != nullptr) capturedMessages->append(message);
-  return 0;
-}
-
-// While alive: Graphviz's warnings and errors go to `messages` instead of
-// stderr, and cgraph's error counter starts from zero. Restores both after.
-class MessageCapture {
- public:
-  MessageCapture() {
-    capturedMessages = &messages;
-    previousFunction_ = agseterrf(captureMessage);
-    previousLevel_ = agseterr(AGWARN);
-    agreseterrors();
-  }
-  ~MessageCapture() {
-    agreseterrors();
-    agseterr(previousLevel_);
-    agseterrf(previousFunction_);
-    capturedMessages = nullptr;
-  }
-  MessageCapture(const MessageCapture&) = delete;
-  MessageCapture& operator=(const MessageCapture&) = delete;
-
-  std::string messages;
-
- private:
-  agusererrf previousFunction_ = nullptr;
-  agerrlevel_t previousLevel_ = AGWARN;
-};
-
-// cgraph's API predates const.
-char* cstr(const char* s) { return const_cast<char*>(s); }
-
-// --- what a neuron and a link look like in the file ---------------------------
-
-using Attributes = std::vector<std::pair<std::string, std::string>>;
-
-// Display rounding for labels: three significant digits.
-std::string rounded(double value) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", value);
-  return buf;
-}
-
-// Inputs and outputs are clusters on one rank each, so each group is drawn
-// together in a box (thesis 5.3.1 generateGraph()); the hidden neurons form a
-// plain subgraph, free to sit on whatever rank their links give them (a
-// hidden cluster is one box and, with recurrent links, spreads over the
-// inputs' and outputs' ranks).
-const char* clusterName(NeuronType t) {
-  switch (t) {
-    case NeuronType::Input: return "cluster_inputs";
-    case NeuronType::Output: return "cluster_outputs";
-    case NeuronType::Hidden: return "hidden";
-  }
-  return "hidden";
-}
-
-// Graph attributes: the format's data, then the layout.
-Attributes graphAttributes(const RTNN& net) {
-  return {{"annevo_format", std::to_string(kDotFormatVersion)},
-          {"incount", std::to_string(net.incount())},
-          {"outcount", std::to_string(net.outcount())},
-          {"rankdir", "LR"},
-          {"newrank", "true"},
-          {"remincross", "false"},
-          {"ranksep", "1.1"},
-          {"nodesep", "0.35"},
-          {"fontname", "Helvetica"},
-          {"fontsize", "11"}};
-}
-
-Attributes clusterAttributes(NeuronType t) {
-  switch (t) {
-    case NeuronType::Input:
-      return {{"label", "inputs"}, {"rank", "same"}, {"style", "rounded,dashed"}, {"color", "#4a7ab5"}};
-    case NeuronType::Output:
-      return {{"label", "outputs"}, {"rank", "same"}, {"style", "rounded,dashed"}, {"color", "#b5534a"}};
-    case NeuronType::Hidden: return {};  // a plain subgraph: hidden neurons spread over the ranks between
-  }
-  return {};
-}
-
-// Per-type node look (cluster-local node defaults in toDot, per node in
-// generateGraph; both render the same).
-Attributes nodeStyle(NeuronType t) {
-  switch (t) {
-    case NeuronType::Input:
-      return {{"shape", "box"}, {"style", "rounded,filled"}, {"fillcolor", "#d6e6f7"}};
-    case NeuronType::Output:
-      return {{"shape", "doublecircle"}, {"style", "filled"}, {"fillcolor", "#f7dcd6"}};
-    case NeuronType::Hidden: return {{"shape", "circle"}, {"style", "filled"}, {"fillcolor", "#eeeeee"}};
-  }
-  return {};
-}
-
-// Node data (exact) and label (display): the name, else the id, plus
-// activation and a rounded threshold for neurons that compute. A hidden neuron
-// also carries its position among the hidden neurons (`hiddenOrder`), which
-// Graphviz tools that rewrite the file do not keep.
-Attributes nodeAttributes(const Neuron& n, std::size_t hiddenOrder, const std::string& name) {
-  std::string label = name.empty() ? std::to_string(n.id) : name;
-  if (n.type != NeuronType::Input) {
-    label += "\\n";
-    label += toString(n.activation);
-    if (n.theta != 0.0) label += "\\nθ=" + rounded(n.theta);
-  }
-  Attributes attrs{{"type", std::string(toString(n.type))},
-                   {"activation", std::string(toString(n.activation))},
-                   {"theta", formatExact(n.theta)}};
-  if (n.type == NeuronType::Hidden) attrs.emplace_back("order", std::to_string(hiddenOrder));
-  if (!name.empty()) attrs.emplace_back("name", name);
-  attrs.emplace_back("label", label);
-  return attrs;
-}
-
-// The name of neuron `index` of `net` in `names` ("" for hidden or unnamed).
-const std::string& nameOf(const RTNN& net, const NeuronNames& names, std::size_t index) {
-  static const std::string none;
-  if (index < net.incount()) return index < names.inputs.size() ? names.inputs[index] : none;
-  index -= net.incount();
-  if (index < net.outcount()) return index < names.outputs.size() ? names.outputs[index] : none;
-  return none;
-}
-
-void checkNames(const RTNN& net, const NeuronNames& names) {
-  if (!names.inputs.empty() && names.inputs.size() != net.incount())
-    throw std::invalid_argument("NeuronNames: " + std::to_string(names.inputs.size()) + " input names for " +
-                                std::to_string(net.incount()) + " inputs");
-  if (!names.outputs.empty() && names.outputs.size() != net.outcount())
-    throw std::invalid_argument("NeuronNames: " + std::to_string(names.outputs.size()) + " output names for " +
-                                std::to_string(net.outcount()) + " outputs");
-  std::unordered_map<std::string_view, int> seen;
-  for (const auto* list : {&names.inputs, &names.outputs})
-    for (const std::string& n : *list) {
-      if (n.empty()) continue;
-      if (auto problem = neuronNameProblem(n)) throw std::invalid_argument("NeuronNames: '" + n + "' " + *problem);
-      if (++seen[n] > 1) throw std::invalid_argument("NeuronNames: '" + n + "' names two neurons");
-    }
-}
-
-// The layout edges of one group (inputs or outputs): ids from the last to the
-// first, so that dot's rankdir=LR draws the first on top.
-std::vector<std::pair<int, int>> layoutChain(const RTNN& net, NeuronType t) {
-  if (t == NeuronType::Hidden) return {};
-  const int first = t == NeuronType::Input ? 0 : static_cast<int>(net.incount());
-  const int count = static_cast<int>(t == NeuronType::Input ? net.incount() : net.outcount());
-  std::vector<std::pair<int, int>> chain;
-  for (int k = count - 1; k > 0; --k) chain.emplace_back(first + k, first + k - 1);
-  return chain;
-}
-
-const Attributes& layoutEdgeAttributes() {
-  static const Attributes attrs{{"style", "invis"}, {"annevo_layout", "order"}};
-  return attrs;
-}
-
-// Link data (exact weight w, position order) and look: rounded label, blue
-// for excitatory, red for inhibitory links, thicker for larger |w|.
-Attributes edgeAttributes(const Link& l, std::size_t order) {
-  const double magnitude = std::fabs(l.weight);
-  const double pen = 0.6 + 2.4 * std::min(magnitude, 4.0) / 4.0;
-  char penText[16];
-  std::snprintf(penText, sizeof penText, "%.2f", pen);
-  const bool negative = std::signbit(l.weight);
-  return {{"order", std::to_string(order)},
-          {"w", formatExact(l.weight)},
-          {"label", rounded(l.weight)},
-          {"color", negative ? "#c0392b" : "#2e5d9a"},
-          {"fontcolor", negative ? "#c0392b" : "#2e5d9a"},
-          {"penwidth", penText}};
-}
-
-// DOT double-quoted string.
-std::string quoted(const std::string& value) {
-  std::string out = "\"";
-  for (char c : value) {
-    if (c == '"') out += '\\';
-    out += c;
-  }
-  out += '"';
-  return out;
-}
-
-void appendAttributes(std::string& out, const Attributes& attrs) {
-  out += '[';
-  for (std::size_t i = 0; i < attrs.size(); ++i) {
-    if (i > 0) out += ", ";
-    out += attrs[i].first;
-    out += '=';
-    out += quoted(attrs[i].second);
-  }
-  out += ']';
-}
-
-void setAll(void* object, const Attributes& attrs) {
-  for (const auto& [name, value] : attrs) agsafeset(object, cstr(name.c_str()), cstr(value.c_str()), cstr(""));
-}
 
 // --- reading: plain copies of what cgraph parsed -------------------------------
 
@@ -304,24 +72,6 @@ std::optional<std::string> valueOf(void* object, Agsym_t* sym) {
   return std::string(v);
 }
 
-// Control characters in text quoted back to the user become \xNN.
-std::string printable(std::string_view text, std::size_t limit = 120) {
-  std::string out;
-  for (unsigned char c : text) {
-    if (out.size() >= limit) {
-      out += "...";
-      break;
-    }
-    if (c < 0x20 || c == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", c);
-      out += buf;
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  return out;
-}
 
 constexpr const char* kInputTag = "<annevo-input>";
 
@@ -795,238 +545,6 @@ constexpr std::size_t kMaxFileBytes = std::size_t{256} << 20;
 
 }  // namespace
 
-// --- numbers ---------------------------------------------------------------------
-
-std::string formatExact(double value) {
-  char buf[64];
-  auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, value);
-  if (ec != std::errc()) throw std::logic_error("to_chars failed");
-  return std::string(buf, ptr);
-}
-
-std::optional<double> parseFinite(std::string_view text) {
-  std::string_view rest = text;
-  bool negative = false;
-  if (!rest.empty() && (rest.front() == '+' || rest.front() == '-')) {
-    negative = rest.front() == '-';
-    rest.remove_prefix(1);
-  }
-  if (rest.empty() || rest.front() == '+' || rest.front() == '-') return std::nullopt;
-  std::chars_format format = std::chars_format::general;
-  if (rest.size() > 2 && rest[0] == '0' && (rest[1] == 'x' || rest[1] == 'X')) {
-    format = std::chars_format::hex;
-    rest.remove_prefix(2);
-  }
-  double value = 0.0;
-  auto [ptr, ec] = std::from_chars(rest.data(), rest.data() + rest.size(), value, format);
-  if (ec != std::errc() || ptr != rest.data() + rest.size() || !std::isfinite(value)) return std::nullopt;
-  return negative ? -value : value;
-}
-
-// --- atomic files ------------------------------------------------------------------
-
-namespace {
-
-// One file written in full to a temporary file beside `path` (flushed, mode
-// 0644), not yet renamed. Returns the temporary file's name.
-std::string writeTemporary(const std::string& path, std::string_view bytes) {
-  using annevo::UserError;
-  if (path.empty()) throw UserError("empty output file name");
-  std::string temp = path + ".tmp.XXXXXX";
-  const int fd = ::mkstemp(temp.data());
-  if (fd < 0) throw UserError(std::string("cannot create a temporary file beside it: ") + std::strerror(errno), path);
-  auto fail = [&](const char* what) {
-    const int err = errno;
-    ::close(fd);
-    ::unlink(temp.c_str());
-    throw UserError(std::string(what) + ": " + std::strerror(err), path);
-  };
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      fail("cannot write");
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fchmod(fd, 0644) != 0) fail("cannot set permissions");
-  if (::fsync(fd) != 0) fail("cannot flush");
-  if (::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(temp.c_str());
-    throw UserError(std::string("cannot write: ") + std::strerror(err), path);
-  }
-  return temp;
-}
-
-}  // namespace
-
-void writeFileAtomically(const std::string& path, std::string_view bytes) {
-  const std::pair<std::string, std::string_view> file{path, bytes};
-  writeFilesAtomically(std::span(&file, 1));
-}
-
-void writeFilesAtomically(std::span<const std::pair<std::string, std::string_view>> files) {
-  std::vector<std::string> temps;
-  auto removeTemps = [&temps](std::size_t from) {
-    for (std::size_t i = from; i < temps.size(); ++i) ::unlink(temps[i].c_str());
-  };
-  try {
-    for (const auto& [path, bytes] : files) temps.push_back(writeTemporary(path, bytes));
-  } catch (...) {
-    removeTemps(0);
-    throw;
-  }
-  for (std::size_t i = 0; i < files.size(); ++i) {
-    if (::rename(temps[i].c_str(), files[i].first.c_str()) != 0) {
-      const int err = errno;
-      removeTemps(i);
-      throw annevo::UserError(std::string("cannot replace the file: ") + std::strerror(err), files[i].first);
-    }
-  }
-}
-
-// --- NNOutput ----------------------------------------------------------------------
-
-void GraphDeleter::operator()(Agraph_s* graph) const {
-  if (graph == nullptr) return;
-  std::lock_guard<std::recursive_mutex> lock(graphvizMutex());
-  agclose(graph);
-}
-
-std::optional<std::string> neuronNameProblem(std::string_view name) {
-  if (name.empty()) return "is empty";
-  if (name.size() > 64) return "is longer than 64 bytes";
-  for (unsigned char c : name) {
-    if (c < 0x20 || c == 0x7f) return "holds a control character";
-    if (c == '"' || c == '\\') return "holds a '\"' or '\\' (not allowed in names)";
-  }
-  return std::nullopt;
-}
-
-std::string NNOutput::toDot(const RTNN& net, const NeuronNames& names) {
-  checkNames(net, names);
-  std::string out;
-  out.reserve(200 + 120 * net.neuroncount() + 110 * net.linkcount());
-  out += "// annevo network (RTNN), file format " + std::to_string(kDotFormatVersion) + ": see docs/dot-format.md.\n";
-  out += "// Exact values are in theta (neurons) and w (links); labels are rounded for display.\n";
-  out += "digraph rtnn {\n  graph ";
-  appendAttributes(out, graphAttributes(net));
-  out += ";\n  node [fontname=\"Helvetica\", fontsize=\"11\"];\n";
-  out += "  edge [fontname=\"Helvetica\", fontsize=\"9\", arrowsize=\"0.7\"];\n";
-  for (NeuronType type : {NeuronType::Input, NeuronType::Output, NeuronType::Hidden}) {
-    out += "  subgraph ";
-    out += clusterName(type);
-    out += " {\n";
-    if (const Attributes sub = clusterAttributes(type); !sub.empty()) {
-      out += "    graph ";
-      appendAttributes(out, sub);
-      out += ";\n";
-    }
-    out += "    node ";
-    appendAttributes(out, nodeStyle(type));
-    out += ";\n";
-    const std::size_t firstHidden = net.incount() + net.outcount();
-    for (std::size_t i = 0; i < net.neurons().size(); ++i) {
-      const Neuron& n = net.neurons()[i];
-      if (n.type != type) continue;
-      out += "    " + std::to_string(n.id) + ' ';
-      appendAttributes(out, nodeAttributes(n, i - std::min(i, firstHidden), nameOf(net, names, i)));
-      out += ";\n";
-    }
-    for (const auto& [from, to] : layoutChain(net, type)) {
-      out += "    " + std::to_string(from) + " -> " + std::to_string(to) + ' ';
-      appendAttributes(out, layoutEdgeAttributes());
-      out += ";\n";
-    }
-    out += "  }\n";
-  }
-  const auto& links = net.links();
-  for (std::size_t k = 0; k < links.size(); ++k) {
-    out += "  " + std::to_string(links[k].from) + " -> " + std::to_string(links[k].to) + ' ';
-    appendAttributes(out, edgeAttributes(links[k], k));
-    out += ";\n";
-  }
-  out += "}\n";
-  return out;
-}
-
-GraphPtr NNOutput::generateGraph(const RTNN& net, const NeuronNames& names) {
-  checkNames(net, names);
-  std::lock_guard<std::recursive_mutex> lock(graphvizMutex());
-  GraphPtr g(agopen(cstr("rtnn"), Agdirected, nullptr));
-  if (!g) throw std::runtime_error("Graphviz could not create a graph");
-  Agraph_t* root = g.get();
-  for (const auto& [name, value] : graphAttributes(net))
-    agattr(root, AGRAPH, cstr(name.c_str()), cstr(value.c_str()));
-  agattr(root, AGNODE, cstr("fontname"), cstr("Helvetica"));
-  agattr(root, AGNODE, cstr("fontsize"), cstr("11"));
-  agattr(root, AGEDGE, cstr("fontname"), cstr("Helvetica"));
-  agattr(root, AGEDGE, cstr("fontsize"), cstr("9"));
-  agattr(root, AGEDGE, cstr("arrowsize"), cstr("0.7"));
-  // One subgraph per neuron type, created in the order inputs, outputs,
-  // hidden; each neuron is first created inside its own subgraph.
-  std::vector<Agnode_t*> nodes(net.neuroncount(), nullptr);
-  for (NeuronType type : {NeuronType::Input, NeuronType::Output, NeuronType::Hidden}) {
-    Agraph_t* sub = agsubg(root, cstr(clusterName(type)), 1);
-    setAll(sub, clusterAttributes(type));
-    const Attributes style = nodeStyle(type);
-    for (std::size_t i = 0; i < net.neurons().size(); ++i) {
-      const Neuron& n = net.neurons()[i];
-      if (n.type != type) continue;
-      const std::string name = std::to_string(n.id);
-      nodes[i] = agnode(sub, cstr(name.c_str()), 1);
-      setAll(nodes[i], nodeAttributes(n, i - std::min(i, net.incount() + net.outcount()), nameOf(net, names, i)));
-      setAll(nodes[i], style);
-    }
-    for (const auto& [from, to] : layoutChain(net, type)) {
-      Agedge_t* e = agedge(sub, nodes[net.indexOf(from)], nodes[net.indexOf(to)], nullptr, 1);
-      setAll(e, layoutEdgeAttributes());
-    }
-  }
-  const auto& links = net.links();
-  for (std::size_t k = 0; k < links.size(); ++k) {
-    Agedge_t* e = agedge(root, nodes[net.indexOf(links[k].from)], nodes[net.indexOf(links[k].to)], nullptr, 1);
-    setAll(e, edgeAttributes(links[k], k));
-  }
-  return g;
-}
-
-std::optional<std::string> NNOutput::formatFromExtension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return std::tolower(ch); });
-  if (ext == ".dot" || ext == ".gv") return std::string("dot");
-  if (ext == ".png") return std::string("png");
-  if (ext == ".svg") return std::string("svg");
-  return std::nullopt;
-}
-
-std::string NNOutput::outputToBuffer(const RTNN& net, std::string_view format, bool layout, const NeuronNames& names) {
-  if (format != "dot" && format != "png" && format != "svg")
-    throw annevo::UserError("unknown output format '" + printable(format) + "' (expected dot, png or svg)");
-  if (format == "dot" && !layout) return toDot(net, names);
-  std::lock_guard<std::recursive_mutex> lock(graphvizMutex());
-  MessageCapture capture;
-  GraphPtr g = generateGraph(net, names);
-  return detail::layoutAndRender(g.get(), std::string(format), [&] { return capture.messages; });
-}
-
-namespace detail {
-// Without nn_render.cpp (the robot build links no libgvc): no pictures.
-__attribute__((weak)) std::string layoutAndRender(Agraph_t*, const std::string& format,
-                                                  const std::function<std::string()>&) {
-  throw annevo::UserError("this program was built without the Graphviz layout library (libgvc); it cannot write " +
-                          format + " pictures, only .dot files");
-}
-}  // namespace detail
-
-void NNOutput::outputToFile(const RTNN& net, const std::string& path, std::string_view format, bool layout,
-                            const NeuronNames& names) {
-  if (format != "dot" && format != "png" && format != "svg")
-    throw annevo::UserError("unknown output format '" + printable(format) + "' (expected dot, png or svg)", path);
-  writeFileAtomically(path, outputToBuffer(net, format, layout, names));
-}
 
 // --- NNInput -------------------------------------------------------------------------
 
