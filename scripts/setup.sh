@@ -22,6 +22,8 @@ packages=(
   librsvg2-dev               # annevo report --figures: charts as PNG
   chromium libpng-dev        # the report's browser test (ctest -L browser)
   libeigen3-dev              # CMA-ES linear algebra (evo)
+  libelf-dev                 # swarmsim reads a plugin's ELF symbols before dlopen
+  libssl-dev                 # SHA-256 (libcrypto) of the files in a run's manifest
   # ROS 1: annevo-robot and swarmsim --ros (docs/real-robot.md); roscore for
   # the ros tests
   libroscpp-dev libstd-msgs-dev libsensor-msgs-dev libgeometry-msgs-dev libros-rosgraph-msgs-dev ros-core

@@ -148,6 +148,14 @@ class GameManager {
   virtual const std::string& outputDir() const = 0;
   virtual std::uint64_t seed() const = 0;
   virtual annevo::Rng componentRng(const std::string& componentName) const = 0;
+
+  // A file the run read (e.g. a controller's .dot network; role "network"):
+  // the host lists it with its SHA-256 in OUTPUT/manifest.json. Hosts without
+  // a manifest ignore it.
+  virtual void noteInputFile(const std::string& role, const std::string& path) {
+    (void)role;
+    (void)path;
+  }
 };
 
 // 64-bit FNV-1a of a name; used to derive per-name random streams.

@@ -26,6 +26,7 @@ ann::RTNN loadNetwork(const std::string& path, std::size_t inputs, const sim::Co
   } catch (const annevo::UserError& e) {
     throw c.paramError("network", "a readable .dot network (" + e.message() + ")", path);
   }
+  c.gameManager().noteInputFile("network", path);
   if (net.incount() != inputs || net.outcount() != DriverConfig::kOutputs)
     throw c.paramError("network",
                        "a network with " + std::to_string(inputs) +

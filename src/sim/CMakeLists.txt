@@ -8,10 +8,12 @@ include(GNUInstallDirs)
 file(GLOB SWARMSIM_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM SWARMSIM_CORE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/render.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/config.cpp ${CMAKE_CURRENT_SOURCE_DIR}/ros_bridge.cpp)
+# Plugin files are checked with libelf before dlopen (plugin_loader.cpp).
+pkg_check_modules(LIBELF REQUIRED IMPORTED_TARGET libelf)
 add_library(swarmsim_core STATIC ${SWARMSIM_CORE_SOURCES})
 target_include_directories(swarmsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Scenario files: annevo_scenario (src/robot/CMakeLists.txt, shared with annevo-robot).
-target_link_libraries(swarmsim_core PUBLIC annevo_sdk annevo_scenario PRIVATE PkgConfig::ODE ${CMAKE_DL_LIBS} Threads::Threads)
+target_link_libraries(swarmsim_core PUBLIC annevo_sdk annevo_scenario PRIVATE PkgConfig::ODE PkgConfig::LIBELF annevo_run ${CMAKE_DL_LIBS} Threads::Threads)
 # ODE types stay inside src/sim; tests and benchmarks that need them link ODE themselves.
 target_link_libraries(swarmsim_core INTERFACE PkgConfig::ODE)
 
@@ -23,7 +25,7 @@ endif()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
   add_executable(swarmsim main.cpp)
-  target_link_libraries(swarmsim PRIVATE swarmsim_core annevo_cli Threads::Threads)
+  target_link_libraries(swarmsim PRIVATE swarmsim_core annevo_cli annevo_run Threads::Threads)
   if(ANNEVO_HAVE_ROS)
     # swarmsim --ros: the simulated robots on ROS topics (docs/real-robot.md).
     target_sources(swarmsim PRIVATE ros_bridge.cpp)

@@ -40,15 +40,6 @@ std::vector<std::string> splitColon(const std::string& text) {
 
 using annevo::ParamSpec;
 
-annevo::UserError missingPlugin(const std::string& file, int line, const std::string& path,
-                                const std::string& scenarioDir) {
-  std::string where = "'" + scenarioDir + "'";
-  for (const auto& d : pluginSearchPath()) where += ", '" + d + "'";
-  return annevo::UserError("plugin library '" + path + "' not found; searched the scenario folder and " +
-                               "SWARMSIM_PLUGIN_PATH, then the built-in folders: " + where,
-                           file, line);
-}
-
 std::array<double, 3> rgb(const Color& c) { return {c.r, c.g, c.b}; }
 Color color(const std::array<double, 3>& c) { return {c[0], c[1], c[2]}; }
 
@@ -285,8 +276,7 @@ class Parser {
     params(e, p.params, lines);
     const std::string joined = p.path.empty() ? p.name : (fs::path(p.path) / p.name).string();
     if (!resolvePlugins_) return;  // a robot file: the controllers are linked in
-    p.resolvedPath = resolvePluginPath(joined, s_.dir);
-    if (p.resolvedPath.empty()) throw missingPlugin(s_.file, p.line, joined, s_.dir);
+    p.resolvedPath = resolvePluginPath(joined, s_.dir, s_.pluginTrust, s_.file, p.line);
     s_.plugins.push_back(p);
   }
 
@@ -303,7 +293,7 @@ class Parser {
     c.className = a.getString("class");
     c.robotToControl = a.getString("robotToControl");
     params(e, c.params, c.paramLines);
-    if (resolvePlugins_) resolveControllerType(c, s_.dir, s_.file);
+    if (resolvePlugins_) resolveControllerType(c, s_.dir, s_.file, s_.pluginTrust);
     s_.controllers.push_back(c);
   }
 
@@ -363,37 +353,109 @@ class Parser {
 
 }  // namespace
 
-std::vector<std::string> pluginSearchPath() {
-  std::vector<std::string> dirs;
-  if (const char* env = std::getenv("SWARMSIM_PLUGIN_PATH")) dirs = splitColon(env);
+std::vector<std::string> pluginSearchPath(const PluginTrust& trust) {
+  std::vector<std::string> dirs = trust.folders;
+  if (const char* env = std::getenv("ANNEVO_PLUGIN_PATH"))
+    for (const auto& d : splitColon(env)) dirs.push_back(d);
   for (const auto& d : splitColon(SWARMSIM_BUILTIN_PLUGIN_DIRS)) dirs.push_back(d);
   return dirs;
 }
 
-std::string resolvePluginPath(const std::string& path, const std::string& scenarioDir) {
-  auto existing = [](const fs::path& p) -> std::string {
-    std::error_code ec;
-    if (fs::is_regular_file(p, ec)) return fs::absolute(p, ec).lexically_normal().string();
-    return {};
-  };
-  const fs::path p(path);
-  if (p.is_absolute()) return existing(p);
-  if (auto r = existing(fs::path(scenarioDir.empty() ? "." : scenarioDir) / p); !r.empty()) return r;
-  for (const auto& dir : pluginSearchPath()) {
-    if (auto r = existing(fs::path(dir) / p); !r.empty()) return r;
-    if (auto r = existing(fs::path(dir) / p.filename()); !r.empty()) return r;
+namespace {
+
+// What `p` is when it is not a regular file (stat follows symlinks; nothing is
+// opened, so a FIFO cannot block); "" for a regular file.
+std::string notRegular(const fs::path& p) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(p, ec);
+  switch (st.type()) {
+    case fs::file_type::regular:
+      return "";
+    case fs::file_type::directory:
+      return "a directory";
+    case fs::file_type::fifo:
+      return "a FIFO (named pipe)";
+    case fs::file_type::character:
+      return "a character device";
+    case fs::file_type::block:
+      return "a block device";
+    case fs::file_type::socket:
+      return "a socket";
+    default:
+      return "not a regular file";
   }
-  return {};
 }
 
-void resolveControllerType(ControllerSpec& c, const std::string& scenarioDir, const std::string& file) {
+// The same folder or file, whatever way it is written (symlinks followed).
+std::string sameFile(const fs::path& p) {
+  std::error_code ec;
+  const fs::path c = fs::weakly_canonical(fs::absolute(p, ec), ec);
+  return ec ? fs::absolute(p).lexically_normal().string() : c.string();
+}
+
+std::string folderList(const std::vector<std::string>& dirs) {
+  std::string list;
+  for (const auto& d : dirs) list += (list.empty() ? "'" : ", '") + d + "'";
+  return list.empty() ? "(none)" : list;
+}
+
+}  // namespace
+
+std::string resolvePluginPath(const std::string& path, const std::string& scenarioDir, const PluginTrust& trust,
+                              const std::string& file, int line) {
+  const std::vector<std::string> folders = pluginSearchPath(trust);
+  const fs::path p(path);
+  auto refuse = [&](const fs::path& found, const std::string& what) {
+    return annevo::UserError("plugin library '" + path + "' (" + found.string() + ") is " + what +
+                                 "; expected a regular ELF shared library (.so)",
+                             file, line);
+  };
+  std::error_code ec;
+  if (p.filename() == p && p != "." && p != "..") {
+    // A bare name: the trusted folders only, never the scenario's.
+    for (const auto& dir : folders) {
+      const fs::path candidate = fs::absolute(fs::path(dir) / p, ec).lexically_normal();
+      if (!fs::exists(fs::symlink_status(candidate, ec))) continue;
+      if (const std::string what = notRegular(candidate); !what.empty()) throw refuse(candidate, what);
+      return candidate.string();
+    }
+    throw annevo::UserError("plugin library '" + path + "' not found in the trusted plugin folders " +
+                                folderList(folders) +
+                                " (--plugin-path, ANNEVO_PLUGIN_PATH, the build's and the installed plugin "
+                                "folders; a scenario's own folder is not searched: docs/plugin.md)",
+                            file, line);
+  }
+  // A path: absolute, or relative to the scenario's folder.
+  const fs::path candidate =
+      (p.is_absolute() ? p : fs::absolute(fs::path(scenarioDir.empty() ? "." : scenarioDir) / p, ec))
+          .lexically_normal();
+  if (!fs::exists(fs::symlink_status(candidate, ec)))
+    throw annevo::UserError("plugin library '" + path + "' not found (looked for " + candidate.string() +
+                                "); expected an existing shared library",
+                            file, line);
+  if (const std::string what = notRegular(candidate); !what.empty()) throw refuse(candidate, what);
+  const std::string real = sameFile(candidate);
+  for (const auto& a : trust.allowed)
+    if (sameFile(a) == real) return candidate.string();
+  const std::string parent = sameFile(candidate.parent_path());
+  for (const auto& dir : folders)
+    if (sameFile(dir) == parent) return candidate.string();
+  throw annevo::UserError("plugin library '" + path + "' (" + candidate.string() +
+                              ") is outside the trusted plugin folders " + folderList(folders) +
+                              "; a scenario that names a plugin runs its code, so load it only if you trust it: "
+                              "swarmsim --allow-plugin " +
+                              candidate.string() + " (or --plugin-path FOLDER; docs/plugin.md)",
+                          file, line);
+}
+
+void resolveControllerType(ControllerSpec& c, const std::string& scenarioDir, const std::string& file,
+                           const PluginTrust& trust) {
   if (c.type.rfind("Plugin:", 0) == 0) {
     const std::string path = c.type.substr(7);
     if (path.empty())
       throw annevo::UserError("<Controller type>: expected \"Plugin:PATH/libX.so\", got '" + c.type + "'", file,
                               c.line);
-    c.libraryPath = resolvePluginPath(path, scenarioDir);
-    if (c.libraryPath.empty()) throw missingPlugin(file, c.line, path, scenarioDir);
+    c.libraryPath = resolvePluginPath(path, scenarioDir, trust, file, c.line);
   } else if (c.type == "Scripted") {
     if (!c.className.empty() && c.className != "Scripted")
       throw annevo::UserError(
@@ -431,6 +493,7 @@ void GetConfig::parseString(const std::string& xml, const std::string& file, con
     std::string msg = doc.ErrorStr() ? doc.ErrorStr() : "malformed XML";
     throw annevo::UserError("XML syntax error: " + msg + "; expected well-formed XML", file, doc.ErrorLineNum());
   }
+  s.pluginTrust = trust_;
   Parser(s, resolvePlugins_).document(doc);
   scenario_ = std::move(s);
 }

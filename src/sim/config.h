@@ -54,6 +54,19 @@ struct PluginSpec {
   int line = 0;
 };
 
+// Which plugin libraries a scenario may load (docs/plugin.md, "Trust"). A
+// scenario that names a plugin runs its code, so only files the user chose are
+// loaded: a bare file name (libann.so) is looked up in the trusted folders
+// only; any other path must lie directly in a trusted folder or be named in
+// `allowed`. The trusted folders, in search order: `folders`
+// (--plugin-path), the environment variable ANNEVO_PLUGIN_PATH
+// (colon-separated), the build tree's plugin folders, the install prefix's
+// lib folder. Never the scenario's folder.
+struct PluginTrust {
+  std::vector<std::string> folders;  // --plugin-path DIR, in order
+  std::vector<std::string> allowed;  // --allow-plugin PATH: files trusted wherever they are
+};
+
 struct Scenario {
   std::string file;  // as given (for messages)
   std::string dir;   // folder of the file, for relative paths
@@ -62,6 +75,7 @@ struct Scenario {
   std::vector<RobotSpec> robots;
   std::vector<ControllerSpec> controllers;
   std::vector<PluginSpec> plugins;
+  PluginTrust pluginTrust;  // what it was parsed with; also for plugins named at run time
 };
 
 class GetConfig {
@@ -82,25 +96,32 @@ class GetConfig {
   // false: <Plugin> and Plugin:PATH are read but no library is looked for
   // (annevo-robot, whose controllers are linked in). Default true.
   void setResolvePlugins(bool on) { resolvePlugins_ = on; }
+  // The plugin libraries this scenario may load (default: the trusted
+  // folders only, nothing allowed outside them).
+  void setPluginTrust(PluginTrust trust) { trust_ = std::move(trust); }
 
  private:
   Scenario scenario_;
   bool resolvePlugins_ = true;
+  PluginTrust trust_;
 };
 
 // Checks a controller's type once (Scripted, Plugin:PATH, or "" with a class
-// registered earlier) and finds a plugin's library; sets spec.resolved.
-// UserError naming `file` and the spec's line.
-void resolveControllerType(ControllerSpec& spec, const std::string& scenarioDir, const std::string& file);
+// registered earlier) and finds a plugin's library under `trust`; sets
+// spec.resolved. UserError naming `file` and the spec's line.
+void resolveControllerType(ControllerSpec& spec, const std::string& scenarioDir, const std::string& file,
+                           const PluginTrust& trust = {});
 
-// Finds a plugin library. An absolute path is taken as is. A relative one is
-// tried against, in order: the scenario's folder, every folder of the
-// environment variable SWARMSIM_PLUGIN_PATH (colon-separated), then the
-// folders baked in at build time (the build tree's plugin folders, then the
-// install prefix's lib folder); in the search folders both the relative path
-// and its file name alone are tried. Returns "" when nothing exists.
-std::string resolvePluginPath(const std::string& path, const std::string& scenarioDir);
-// The folders tried after the scenario's, in order (for messages and docs).
-std::vector<std::string> pluginSearchPath();
+// Finds a plugin library under `trust` (see PluginTrust): a bare file name in
+// the trusted folders, in order; any other path (absolute, or relative to
+// `scenarioDir`) must exist and lie directly in a trusted folder or be one of
+// trust.allowed. Returns the absolute, normalised path of a regular file.
+// Throws annevo::UserError naming `file`:`line` when nothing is found, when
+// the path is not a regular file (a FIFO, a device, a folder) or when it is
+// not trusted.
+std::string resolvePluginPath(const std::string& path, const std::string& scenarioDir, const PluginTrust& trust,
+                              const std::string& file, int line);
+// The trusted plugin folders in search order (see PluginTrust).
+std::vector<std::string> pluginSearchPath(const PluginTrust& trust = {});
 
 }  // namespace sim

@@ -4,6 +4,13 @@
 //   swarmsim SCENARIO.xml [--seconds T | --steps N] [--seed S] [--output DIR]
 //            [--trace FILE.csv] [--scene-every K] [--gui] [--screenshot FILE]
 //            [--screenshot-every K DIR] [--rays] [--quiet] [--ros [--ros-timeout S]]
+//            [--plugin-path DIR]... [--allow-plugin FILE]...
+//
+// Plugins load only from trusted folders or as allowed files (docs/plugin.md,
+// "Trust"); each loaded one is logged with its SHA-256. OUTPUT/manifest.json
+// records the run (docs/swarmsim.md, "The run manifest"). SIGINT/SIGTERM end
+// the run after the current tick: outputs are completed, the manifest says
+// "interrupted", the exit code is 128 + the signal.
 //
 // --ros (when built with ROS 1): the robots marked external="true" are run by
 // controllers outside, through ROS topics at simulated time (ros_bridge.h).
@@ -16,6 +23,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -30,8 +38,10 @@
 #include "annevo/error.h"
 #include "annevo/params.h"
 #include "cli.h"
-#include "simulation.h"
+#include "manifest.h"
+#include "plugin_loader.h"
 #include "scene_recorder.h"
+#include "simulation.h"
 #ifdef SWARMSIM_HAVE_RENDER
 #include "render.h"
 #endif
@@ -59,7 +69,40 @@ struct Options {
   bool gui = false, quiet = false, rays = false;
   bool ros = false;
   double rosTimeout = 10;
+  sim::PluginTrust pluginTrust;  // --plugin-path, --allow-plugin
+  int argc = 0;
+  const char* const* argv = nullptr;
 };
+
+volatile std::sig_atomic_t interruptSignal = 0;
+extern "C" void onInterrupt(int signal) { interruptSignal = signal; }
+
+// SIGINT and SIGTERM end the run after the current tick (see the top).
+void catchInterrupts() {
+  struct sigaction sa {};
+  sa.sa_handler = onInterrupt;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;  // a second signal ends the process at once
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+// --plugin-path folders must be folders; --allow-plugin files regular files.
+void checkPluginFlags(const sim::PluginTrust& t) {
+  std::error_code ec;
+  for (const auto& d : t.folders)
+    if (!fs::is_directory(d, ec))
+      throw annevo::UserError(
+          "--plugin-path: " + std::string(fs::exists(d, ec) ? "is not a folder" : "no such folder") +
+              "; expected a folder of trusted plugin libraries",
+          d);
+  for (const auto& f : t.allowed)
+    if (!fs::is_regular_file(f, ec))
+      throw annevo::UserError(
+          "--allow-plugin: " + std::string(fs::exists(f, ec) ? "is not a regular file" : "no such file") +
+              "; expected the plugin library file to trust",
+          f);
+}
 
 std::string defaultOutputDir(std::uint64_t seed) {
   const std::time_t now = std::time(nullptr);
@@ -116,17 +159,18 @@ void checkOutputFile(const std::string& path, const std::string& flag) {
 
 // --list-controllers: the controller types the scenario's plugins register
 // (or libann.so's, without a scenario), each with its parameter table.
-int listControllers(const std::string& scenarioFile) {
+int listControllers(const std::string& scenarioFile, const sim::PluginTrust& trust) {
   sim::Scenario scenario;
   if (!scenarioFile.empty()) {
     sim::GetConfig config;
+    config.setPluginTrust(trust);
     config.parseFile(scenarioFile);
     scenario = config.scenario();
     scenario.robots.clear();
     scenario.controllers.clear();
   } else {
-    const std::string ann = sim::resolvePluginPath("libann.so", ".");
-    if (ann.empty()) throw annevo::UserError("libann.so not found on the plugin search path; give a scenario file");
+    const std::string ann = sim::resolvePluginPath("libann.so", ".", trust, "", 0);
+    scenario.pluginTrust = trust;
     scenario.plugins.push_back(sim::PluginSpec{"libann.so", "", ann, {}, 0});
   }
   sim::Simulation world(scenario, sim::RunOptions{});
@@ -167,6 +211,7 @@ int run(const Options& o) {
   }
 
   sim::GetConfig config;
+  config.setPluginTrust(o.pluginTrust);
   config.parseFile(o.scenario);
   sim::Scenario scenario = config.scenario();
   std::vector<std::string> external;
@@ -199,7 +244,17 @@ int run(const Options& o) {
   else
     total = static_cast<std::uint64_t>(std::llround((o.seconds ? *o.seconds : scenario.world.duration) / dt));
 
+  annevo::run::Manifest manifest("swarmsim", o.argc, o.argv);
+  manifest.setSeed(seed);
+  manifest.addFile("scenario", o.scenario);
+  const std::string manifestFile = (fs::path(outputDir) / "manifest.json").string();
   sim::Simulation simulation(scenario, sim::RunOptions{outputDir, seed});
+  for (const sim::detail::LoadedPlugin& p : sim::detail::loadedPlugins()) {
+    manifest.addFile("plugin", p.path, p.sha256);
+    if (!o.quiet) std::fprintf(stderr, "swarmsim: plugin %s sha256 %s\n", p.path.c_str(), p.sha256.c_str());
+  }
+  for (const auto& [role, path] : simulation.inputFiles()) manifest.addFile(role, path);
+  manifest.write(manifestFile, "running");
   if (o.rays) simulation.recordRays(true);
 #ifdef SWARMSIM_HAVE_ROS
   if (o.ros) {
@@ -238,7 +293,23 @@ int run(const Options& o) {
   // In the window, about real time: enough ticks per frame for 1/60 s.
   const std::uint64_t perFrame = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround((1.0 / 60) / dt)));
   std::uint64_t done = 0;
-  while (done < total && !simulation.gameManager().stopRequested()) {
+  catchInterrupts();
+  // An error during the run still leaves a manifest that says so.
+  struct FailedRun {
+    annevo::run::Manifest& manifest;
+    const std::string& file;
+    sim::Simulation& simulation;
+    bool ended = false;
+    ~FailedRun() {
+      if (ended) return;
+      try {
+        for (const auto& [role, path] : simulation.inputFiles()) manifest.addFile(role, path);
+        manifest.write(file, "failed");
+      } catch (...) {  // the run's own error is the one to report
+      }
+    }
+  } failedRun{manifest, manifestFile, simulation};
+  while (done < total && !simulation.gameManager().stopRequested() && !interruptSignal) {
     simulation.step();
     ++done;
     if (trace) trace->write(simulation);
@@ -276,6 +347,15 @@ int run(const Options& o) {
 #endif
   if (trace) trace->commit();
   if (scene) scene->commit(simulation);
+  for (const auto& [role, path] : simulation.inputFiles()) manifest.addFile(role, path);
+  const bool stopped = simulation.gameManager().stopRequested();
+  manifest.write(manifestFile, interruptSignal ? "interrupted" : stopped ? "stopped" : "finished");
+  failedRun.ended = true;
+  if (interruptSignal) {
+    std::fprintf(stderr, "swarmsim: interrupted by signal %d after %llu ticks; outputs written to %s\n",
+                 static_cast<int>(interruptSignal), (unsigned long long)done, outputDir.c_str());
+    return 128 + interruptSignal;
+  }
   if (!o.quiet)
     std::printf("swarmsim: %llu ticks (%.2f s simulated) in %.2f s, %.0f steps/s, seed %llu, output %s\n",
                 (unsigned long long)done, done * dt, wall, wall > 0 ? done / wall : 0.0, (unsigned long long)seed,
@@ -319,11 +399,22 @@ int main(int argc, char** argv) {
   app.add_option("--ros-timeout", o.rosTimeout,
                  "Wall seconds to wait for a controller to connect or answer a tick (default 10)")
       ->check(CLI::Range(0.001, 3600.0));
+  app.add_option("--plugin-path", o.pluginTrust.folders,
+                 "A trusted plugin folder: bare library names (libann.so) are looked up here first; repeatable "
+                 "(also ANNEVO_PLUGIN_PATH; docs/plugin.md)")
+      ->type_name("DIR");
+  app.add_option("--allow-plugin", o.pluginTrust.allowed,
+                 "Trust this plugin library file wherever it is (a scenario that names a plugin runs its code); "
+                 "repeatable")
+      ->type_name("FILE");
   bool list = false;
   app.add_flag("--list-controllers", list,
                "List the controller types of the scenario's plugins (or of libann.so) with their parameters");
   return annevo::cli::runMain("swarmsim", app, argc, argv, [&] {
-    if (list) return listControllers(o.scenario);
+    checkPluginFlags(o.pluginTrust);
+    o.argc = argc;
+    o.argv = argv;
+    if (list) return listControllers(o.scenario, o.pluginTrust);
     if (o.scenario.empty()) throw annevo::UserError("a scenario file is required (e.g. scenarios/food_gathering.xml)");
     const annevo::ParamSet n = numbers.parse();
     if (n.wasGiven("seconds")) o.seconds = n.getDouble("seconds");

@@ -1,20 +1,168 @@
 // swarmsim host internals — loading plugin libraries (see plugin_loader.h).
+//
+// 1. stat: a regular file (a FIFO, a device or a folder is refused by name,
+//    before it is opened; open uses O_NONBLOCK and fstat checks again);
+// 2. read it whole (at most kMaxPluginBytes) and hash the bytes (SHA-256);
+// 3. libelf on those bytes: ELF, this machine's class and e_machine, ET_DYN,
+//    a .dynsym (SHT_DYNSYM) section defining CreatePluginEntryPoint as a
+//    global function;
+// 4. dlopen, dlsym, call the entry point.
 #include "plugin_loader.h"
 
 #include <dlfcn.h>
+#include <elf.h>
+#include <fcntl.h>
+#include <gelf.h>
+#include <libelf.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <map>
 #include <mutex>
 
 #include "annevo/error.h"
+#include "file_hash.h"
 
 namespace sim::detail {
 
+namespace {
+
+constexpr off_t kMaxPluginBytes = off_t(1) << 30;  // 1 GiB: far above any plugin
+
+#if defined(__x86_64__)
+constexpr int kMachine = EM_X86_64;
+#elif defined(__aarch64__)
+constexpr int kMachine = EM_AARCH64;
+#elif defined(__i386__)
+constexpr int kMachine = EM_386;
+#elif defined(__arm__)
+constexpr int kMachine = EM_ARM;
+#else
+constexpr int kMachine = -1;  // not checked
+#endif
+constexpr int kClass = sizeof(void*) == 8 ? ELFCLASS64 : ELFCLASS32;
+
+const char* kExpected = "; expected a plugin: an ELF shared library (.so) built against the swarmsim SDK";
+
+std::string kindOf(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+std::string readPlugin(const std::string& path, const std::string& file, int line) {
+  auto fail = [&](const std::string& what) {
+    return annevo::UserError("plugin library '" + path + "': " + what + kExpected, file, line);
+  };
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) throw fail(std::string("cannot read it: ") + std::strerror(errno));
+  if (!S_ISREG(st.st_mode)) throw fail("is " + kindOf(st.st_mode));
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw fail(std::string("cannot open it: ") + std::strerror(errno));
+  std::string bytes;
+  int err = 0;
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    throw fail("is not a regular file");
+  }
+  if (st.st_size > kMaxPluginBytes) {
+    ::close(fd);
+    throw fail("is " + std::to_string(st.st_size) + " bytes, more than the 1 GiB a plugin may have");
+  }
+  bytes.resize(static_cast<std::size_t>(st.st_size));
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::read(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      err = n < 0 ? errno : 0;
+      break;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  if (err) throw fail(std::string("reading it failed: ") + std::strerror(err));
+  bytes.resize(done);
+  return bytes;
+}
+
+// Step 3 on the bytes read; "" when they are a plugin, else what is wrong.
+std::string elfProblem(std::string& bytes) {
+  if (elf_version(EV_CURRENT) == EV_NONE) return "libelf is unusable";
+  Elf* elf = elf_memory(bytes.data(), bytes.size());
+  if (!elf) return "is not an ELF file";
+  struct Closer {
+    Elf* e;
+    ~Closer() { elf_end(e); }
+  } closer{elf};
+  if (elf_kind(elf) != ELF_K_ELF) return "is not an ELF file (" + std::to_string(bytes.size()) + " bytes)";
+  GElf_Ehdr eh;
+  if (!gelf_getehdr(elf, &eh)) return "has no readable ELF header";
+  if (gelf_getclass(elf) != kClass)
+    return std::string("is a ") + (gelf_getclass(elf) == ELFCLASS64 ? "64" : "32") + "-bit ELF file, this host is " +
+           (kClass == ELFCLASS64 ? "64" : "32") + "-bit";
+  if (kMachine >= 0 && eh.e_machine != kMachine)
+    return "is built for another architecture (ELF machine " + std::to_string(eh.e_machine) + ")";
+  if (eh.e_type != ET_DYN)
+    return eh.e_type == ET_EXEC ? "is an executable, not a shared library" : "is not an ELF shared object";
+  bool dynsym = false;
+  for (Elf_Scn* scn = elf_nextscn(elf, nullptr); scn; scn = elf_nextscn(elf, scn)) {
+    GElf_Shdr sh;
+    if (!gelf_getshdr(scn, &sh) || sh.sh_type != SHT_DYNSYM) continue;
+    dynsym = true;
+    Elf_Data* data = elf_getdata(scn, nullptr);
+    if (!data || sh.sh_entsize == 0) return "has an unreadable dynamic symbol table";
+    const std::size_t count = sh.sh_size / sh.sh_entsize;
+    for (std::size_t i = 0; i < count; ++i) {
+      GElf_Sym sym;
+      if (!gelf_getsym(data, static_cast<int>(i), &sym)) return "has an unreadable dynamic symbol table";
+      const char* name = elf_strptr(elf, sh.sh_link, sym.st_name);
+      if (!name || std::strcmp(name, kPluginEntrySymbol) != 0) continue;
+      if (sym.st_shndx == SHN_UNDEF) continue;  // imported, not defined here
+      if (GELF_ST_TYPE(sym.st_info) != STT_FUNC)
+        return std::string("defines ") + kPluginEntrySymbol + ", but not as a function";
+      if (GELF_ST_BIND(sym.st_info) == STB_LOCAL) return std::string("defines ") + kPluginEntrySymbol + " only locally";
+      return "";
+    }
+  }
+  if (!dynsym) return "has no dynamic symbol table";
+  return std::string("does not export ") + kPluginEntrySymbol +
+         " (its dynamic symbol table lacks it; nothing of it was run); expected extern \"C\" "
+         "sim::PluginEntryPointBase* CreatePluginEntryPoint() (see include/sim/plugin.h, SWARMSIM_PLUGIN)";
+}
+
+struct Registry {
+  std::mutex mutex;
+  std::map<std::string, PluginEntryPointBase*> entries;
+  std::vector<LoadedPlugin> order;
+};
+Registry& registry() {
+  static Registry r;
+  return r;
+}
+
+}  // namespace
+
+std::string checkPluginFile(const std::string& path, const std::string& file, int line) {
+  std::string bytes = readPlugin(path, file, line);
+  const std::string sha = annevo::run::sha256Hex(bytes.data(), bytes.size());
+  if (const std::string problem = elfProblem(bytes); !problem.empty()) {
+    const bool full = problem.rfind("does not export", 0) == 0;
+    throw annevo::UserError("plugin library '" + path + "' " + problem + (full ? "" : kExpected), file, line);
+  }
+  return sha;
+}
+
 PluginEntryPointBase* loadPluginLibrary(const std::string& path, const std::string& file, int line) {
-  static std::mutex mutex;
-  static std::map<std::string, PluginEntryPointBase*> loaded;
-  std::lock_guard lock(mutex);
-  if (auto it = loaded.find(path); it != loaded.end()) return it->second;
+  Registry& r = registry();
+  std::lock_guard lock(r.mutex);
+  if (auto it = r.entries.find(path); it != r.entries.end()) return it->second;
+  const std::string sha = checkPluginFile(path, file, line);
   void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle) {
     const char* why = dlerror();
@@ -36,8 +184,15 @@ PluginEntryPointBase* loadPluginLibrary(const std::string& path, const std::stri
   if (!entry) {
     throw annevo::UserError("plugin library '" + path + "': CreatePluginEntryPoint() returned null", file, line);
   }
-  loaded[path] = entry;
+  r.entries[path] = entry;
+  r.order.push_back({path, sha});
   return entry;
+}
+
+std::vector<LoadedPlugin> loadedPlugins() {
+  Registry& r = registry();
+  std::lock_guard lock(r.mutex);
+  return r.order;
 }
 
 }  // namespace sim::detail

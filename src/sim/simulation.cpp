@@ -104,6 +104,12 @@ struct Simulation::Impl : GameManager {
   annevo::Rng componentRng(const std::string& name) const override {
     return annevo::Rng(annevo::deriveSeed(runSeed, {nameHash("component"), nameHash(name)}));
   }
+  void noteInputFile(const std::string& role, const std::string& path) override {
+    for (const auto& f : inputFiles)
+      if (f.second == path) return;
+    inputFiles.emplace_back(role, path);
+  }
+  std::vector<std::pair<std::string, std::string>> inputFiles;  // (role, path) in reading order
 
   // --- host side ---
   Message event(MessageType type, const std::string& robot = {}) const {
@@ -196,7 +202,7 @@ ControllerComponentBase& Simulation::Impl::addController(const ControllerSpec& s
   // The type is resolved once: by the scenario parser, or here for a spec a
   // plugin built.
   ControllerSpec resolved = spec;
-  if (!resolved.resolved) resolveControllerType(resolved, scenario.dir, file);
+  if (!resolved.resolved) resolveControllerType(resolved, scenario.dir, file, scenario.pluginTrust);
   std::string className = resolved.className;
   if (!resolved.libraryPath.empty()) {
     const std::string& lib = resolved.libraryPath;
@@ -263,7 +269,9 @@ class ArenaImpl : public SimulationArenaComponent {
   void loadScene(const std::string& file) override {
     // Parsed once, now, so a bad file fails at the caller; built after delivery.
     GetConfig config;
+    config.setPluginTrust(sim_.scenario.pluginTrust);
     config.parseFile(file);
+    sim_.noteInputFile("scenario", file);
     sim_.bus.later([this, next = config.scenario()] { sim_.loadScene(next); });
   }
   void clear() override {
@@ -317,6 +325,7 @@ void Simulation::finish() {
   impl_->sendMessage(impl_->event(MessageType::Stop));
 }
 GameManager& Simulation::gameManager() { return *impl_; }
+std::vector<std::pair<std::string, std::string>> Simulation::inputFiles() const { return impl_->inputFiles; }
 SimulationArenaComponent& Simulation::arena() { return impl_->arena(); }
 const Scenario& Simulation::scenario() const { return impl_->scenario; }
 std::uint64_t Simulation::tick() const { return impl_->tickCount; }

@@ -74,6 +74,9 @@ class Simulation {
   double time() const;
   double timeStep() const;
   std::uint64_t seed() const;
+  // Files the run read besides the scenario and the plugins, as (role, path)
+  // in reading order (GameManager::noteInputFile: networks, loaded scenes).
+  std::vector<std::pair<std::string, std::string>> inputFiles() const;
 
   // Hash of every robot's chassis position and orientation (bit patterns), in
   // robot order: the determinism check (STYLE.md 4).

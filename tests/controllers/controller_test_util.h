@@ -32,6 +32,10 @@ inline std::string freshDir(const std::string& name) {
 inline std::unique_ptr<sim::Simulation> simulate(const std::string& xml, const std::string& outputDir,
                                                  std::uint64_t seed = 1, const std::string& dir = ".") {
   sim::GetConfig config;
+#ifdef FITNESS_PLUGIN
+  // The example user plugin is built beside the tests, not in a plugin folder.
+  config.setPluginTrust(sim::PluginTrust{{}, {FITNESS_PLUGIN}});
+#endif
   config.parseString(xml, "inline.xml", dir);
   return std::make_unique<sim::Simulation>(config.scenario(), sim::RunOptions{outputDir, seed});
 }

@@ -1,6 +1,7 @@
 // Helpers for the swarmsim tests: scenarios from inline XML.
 #pragma once
 
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -9,8 +10,19 @@
 
 namespace simtest {
 
-inline sim::Scenario parse(const std::string& xml, const std::string& dir = ".") {
+// The tests' plugin libraries (the folder of sim_test_plugin) are trusted.
+inline sim::PluginTrust testTrust() {
+  sim::PluginTrust trust;
+#ifdef SIM_TEST_PLUGIN
+  trust.folders.push_back(std::filesystem::path(SIM_TEST_PLUGIN).parent_path().string());
+#endif
+  return trust;
+}
+
+inline sim::Scenario parse(const std::string& xml, const std::string& dir = ".",
+                           const sim::PluginTrust& trust = testTrust()) {
   sim::GetConfig config;
+  config.setPluginTrust(trust);
   config.parseString(xml, "inline.xml", dir);
   return config.scenario();
 }

@@ -54,11 +54,11 @@ TEST(Plugin, AControllerFromAPluginGetsTicksAndParametersAndDrivesItsRobot) {
   EXPECT_EQ(pluginFunction<long (*)(sim::GMComponent*)>("simTestCounterTicks")(counter), 100);
 }
 
-TEST(Plugin, ARelativePathResolvesAgainstTheScenarioFolderAndTheClassMayBeOmitted) {
+TEST(Plugin, ABareNameResolvesInATrustedFolderAndTheClassMayBeOmitted) {
   const fs::path lib(SIM_TEST_PLUGIN);
   sim::GetConfig config;
-  config.parseString(scenario("", "Plugin:" + lib.filename().string(), ""), "inline.xml",
-                     lib.parent_path().string());
+  config.setPluginTrust(sim::PluginTrust{{lib.parent_path().string()}, {}});
+  config.parseString(scenario("", "Plugin:" + lib.filename().string(), ""), "inline.xml", "/also/nonexistent");
   EXPECT_EQ(config.controllers()[0].libraryPath, fs::absolute(lib).lexically_normal().string());
   sim::Simulation s(config.scenario(), sim::RunOptions{"/tmp", 1});
   s.run(3);
@@ -66,13 +66,34 @@ TEST(Plugin, ARelativePathResolvesAgainstTheScenarioFolderAndTheClassMayBeOmitte
       << "the library registers one controller type, so class is optional";
 }
 
-TEST(Plugin, TheSearchPathVariableIsTriedAfterTheScenarioFolder) {
+TEST(Plugin, ABareNameIsNotLookedUpInTheScenarioFolder) {
   const fs::path lib(SIM_TEST_PLUGIN);
-  setenv("SWARMSIM_PLUGIN_PATH", ("/nonexistent:" + lib.parent_path().string()).c_str(), 1);
-  EXPECT_EQ(sim::resolvePluginPath("some/where/" + lib.filename().string(), "/also/nonexistent"),
+  sim::GetConfig config;
+  try {
+    config.parseString(scenario("", "Plugin:" + lib.filename().string(), ""), "inline.xml", lib.parent_path().string());
+    FAIL() << "a library beside the scenario was accepted by its bare name";
+  } catch (const annevo::UserError& e) {
+    EXPECT_NE(std::string(e.what()).find("not found in the trusted plugin folders"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Plugin, TheSearchPathVariableNamesTrustedFolders) {
+  const fs::path lib(SIM_TEST_PLUGIN);
+  const std::string name = lib.filename().string();
+  setenv("ANNEVO_PLUGIN_PATH", ("/nonexistent:" + lib.parent_path().string()).c_str(), 1);
+  EXPECT_EQ(sim::resolvePluginPath(name, "/also/nonexistent", {}, "inline.xml", 1),
             fs::absolute(lib).lexically_normal().string());
-  unsetenv("SWARMSIM_PLUGIN_PATH");
-  EXPECT_EQ(sim::resolvePluginPath("some/where/" + lib.filename().string(), "/also/nonexistent"), "");
+  EXPECT_EQ(sim::resolvePluginPath(lib.string(), "/also/nonexistent", {}, "inline.xml", 1),
+            fs::absolute(lib).lexically_normal().string())
+      << "an absolute path into a trusted folder";
+  unsetenv("ANNEVO_PLUGIN_PATH");
+  EXPECT_THROW(sim::resolvePluginPath(name, "/also/nonexistent", {}, "inline.xml", 1), annevo::UserError);
+  EXPECT_THROW(sim::resolvePluginPath(lib.string(), "/also/nonexistent", {}, "inline.xml", 1), annevo::UserError)
+      << "an absolute path outside the trusted folders";
+  EXPECT_EQ(
+      sim::resolvePluginPath(lib.string(), "/also/nonexistent", sim::PluginTrust{{}, {lib.string()}}, "inline.xml", 1),
+      fs::absolute(lib).lexically_normal().string())
+      << "an allowed file";
 }
 
 TEST(Plugin, AnUnregisteredClassNamesTheRegisteredOnes) {

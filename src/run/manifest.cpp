@@ -1,0 +1,111 @@
+// The run manifest (manifest.h).
+#include "manifest.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "annevo/error.h"
+#include "file_hash.h"
+
+namespace annevo::run {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string absolutePath(const std::string& path) {
+  std::error_code ec;
+  const fs::path p = fs::absolute(path, ec);
+  return (ec ? fs::path(path) : p).lexically_normal().string();
+}
+
+// Writes `text` to `path` through PATH.tmp and a rename, only over a regular
+// file or nothing (a device, FIFO or folder at `path` is refused, never
+// replaced); no .tmp is left behind on failure.
+void writeWhole(const std::string& path, const std::string& text) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+    throw UserError("is not a regular file; expected a path where the run manifest can be written", path);
+  const std::string tmp = path + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) throw UserError(std::string("cannot write the run manifest: ") + std::strerror(errno), path);
+  std::size_t done = 0;
+  int err = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      err = errno;
+      break;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0 && !err) err = errno;
+  if (!err && std::rename(tmp.c_str(), path.c_str()) != 0) err = errno;
+  if (err) {
+    ::unlink(tmp.c_str());
+    throw UserError(std::string("writing the run manifest failed: ") + std::strerror(err), path);
+  }
+}
+
+}  // namespace
+
+Manifest::Manifest(std::string program, int argc, const char* const* argv)
+    : program_(std::move(program)), start_(utcNow()) {
+  for (int i = 0; i < argc; ++i) arguments_.emplace_back(argv[i]);
+}
+
+void Manifest::addFile(const std::string& role, const std::string& path) {
+  const std::string p = absolutePath(path);
+  for (const auto& f : files_)
+    if (f.path == p) return;
+  files_.push_back({role, p, sha256File(p)});
+}
+
+void Manifest::addFile(const std::string& role, const std::string& path, const std::string& sha256) {
+  const std::string p = absolutePath(path);
+  for (const auto& f : files_)
+    if (f.path == p) return;
+  files_.push_back({role, p, sha256});
+}
+
+void Manifest::write(const std::string& path, const std::string& ended) {
+  nlohmann::ordered_json j;
+  j["program"] = program_;
+  j["command"] = arguments_;
+  char cwd[4096];
+  j["workingDirectory"] = ::getcwd(cwd, sizeof cwd) ? std::string(cwd) : std::string();
+  j["annevoVersion"] = version();
+  j["gitCommit"] = gitCommit();
+  if (hasSeed_) j["seed"] = seed_;
+  nlohmann::ordered_json files = nlohmann::ordered_json::array();
+  for (const auto& f : files_) files.push_back({{"role", f.role}, {"path", f.path}, {"sha256", f.sha256}});
+  j["files"] = files;
+  j["start"] = start_;
+  if (ended != "running") j["end"] = utcNow();
+  j["ended"] = ended;
+  // Paths and arguments may hold any bytes; invalid UTF-8 becomes U+FFFD.
+  writeWhole(path, j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n");
+}
+
+std::string Manifest::version() { return ANNEVO_VERSION; }
+std::string Manifest::gitCommit() { return ANNEVO_GIT_COMMIT; }
+
+std::string Manifest::utcNow() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return text;
+}
+
+}  // namespace annevo::run

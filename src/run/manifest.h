@@ -1,0 +1,59 @@
+// annevo::run::Manifest — OUTPUT/manifest.json, what a run folder says about
+// itself (docs/swarmsim.md, "The run manifest"): the program and its command
+// line, every file the run read (scenario, plugins, networks) with its
+// SHA-256, the seed, the annevo version and git commit of the build, start and
+// end time (UTC, ISO 8601) and how the run ended.
+//
+// A run writes it when it starts (ended = "running") and again when it ends,
+// each time whole (temporary file, then rename), so a killed run leaves a
+// manifest that says it never ended.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace annevo::run {
+
+struct ManifestFile {
+  std::string role;    // "scenario", "plugin", "network", ...
+  std::string path;    // absolute, normalised
+  std::string sha256;  // 64 hex digits
+};
+
+class Manifest {
+ public:
+  // Records the command line and the start time.
+  Manifest(std::string program, int argc, const char* const* argv);
+
+  void setSeed(std::uint64_t seed) {
+    seed_ = seed;
+    hasSeed_ = true;
+  }
+  // Adds a file the run read, hashing it now (UserError when unreadable); a
+  // file already listed is not added again.
+  void addFile(const std::string& role, const std::string& path);
+  // The same with a hash computed by the caller (of the bytes it checked).
+  void addFile(const std::string& role, const std::string& path, const std::string& sha256);
+  const std::vector<ManifestFile>& files() const { return files_; }
+
+  // Writes `path` whole: ended is "running", "finished", "stopped"
+  // (a stopping rule ended it), "interrupted" (a signal) or "failed"; the end
+  // time is written unless ended is "running". UserError naming the file
+  // when it cannot be written or is not a regular file.
+  void write(const std::string& path, const std::string& ended);
+
+  static std::string version();    // annevo's version (CMake project version)
+  static std::string gitCommit();  // commit of the source tree at configure time
+  static std::string utcNow();     // e.g. 2026-12-21T22:00:00Z
+
+ private:
+  std::string program_;
+  std::vector<std::string> arguments_;
+  std::string start_;
+  std::uint64_t seed_ = 0;
+  bool hasSeed_ = false;
+  std::vector<ManifestFile> files_;
+};
+
+}  // namespace annevo::run
