@@ -46,6 +46,11 @@ Color color(const std::array<double, 3>& c) { return {c[0], c[1], c[2]}; }
 // Attribute tables of the elements (docs/scenario-format.md).
 constexpr double kCoordinate = 1e4;  // m, bound of positions
 constexpr double kYaw = 1e6;         // degrees
+// Physical ranges ODE handles (docs/scenario-format.md, "Physical ranges"):
+// found by trying; a movable body of 1e-300 kg aborts inside ODE
+// (dxNormalize4: the inertia underflows).
+constexpr double kMinSize = 1e-4, kMaxSize = 100;  // m, edges, radii, heights
+constexpr double kMinMass = 1e-6, kMaxMass = 1e6;  // kg, a movable body (0 = fixed)
 
 std::vector<ParamSpec> worldSpecs() {
   const WorldSpec d;
@@ -71,17 +76,18 @@ std::vector<ParamSpec> objectSpecs(ObjectSpec::Shape shape) {
   const ObjectSpec d;
   std::vector<ParamSpec> s = {ParamSpec::text("name", "", "free text, shown in traces and errors")};
   if (shape == ObjectSpec::Shape::Box) {
-    for (const char* edge : {"sx", "sy", "sz"}) s.push_back(ParamSpec::real(edge, 0.1, 1e-4, 100, "edge length, m"));
+    for (const char* edge : {"sx", "sy", "sz"})
+      s.push_back(ParamSpec::real(edge, 0.1, kMinSize, kMaxSize, "edge length, m"));
   } else {
-    s.push_back(ParamSpec::real("radius", 0.03, 1e-4, 100, "m"));
-    if (shape == ObjectSpec::Shape::Cylinder) s.push_back(ParamSpec::real("height", 0.1, 1e-4, 100, "m"));
+    s.push_back(ParamSpec::real("radius", 0.03, kMinSize, kMaxSize, "m"));
+    if (shape == ObjectSpec::Shape::Cylinder) s.push_back(ParamSpec::real("height", 0.1, kMinSize, kMaxSize, "m"));
   }
   s.push_back(ParamSpec::real("x", 0, -kCoordinate, kCoordinate, "centre, m"));
   s.push_back(ParamSpec::real("y", 0, -kCoordinate, kCoordinate, "centre, m"));
   s.push_back(ParamSpec::real("z", 0, -kCoordinate, kCoordinate, "centre, m (default: resting on the floor)"));
   s.push_back(ParamSpec::real("yaw", 0, -kYaw, kYaw, "heading, degrees"));
   s.push_back(ParamSpec::color("color", rgb(d.color), "colour"));
-  s.push_back(ParamSpec::real("mass", 0, 0, 1e6, "kg; 0 = fixed"));
+  s.push_back(ParamSpec::real("mass", 0, 0, kMaxMass, "kg; 0 = fixed, else at least 1e-6"));
   s.push_back(ParamSpec::boolean("solid", true, "false: seen by the sensors, but robots drive through it"));
   return s;
 }
@@ -188,6 +194,8 @@ class Parser {
     o.color = color(a.getColor("color"));
     o.mass = a.getDouble("mass");
     o.solid = a.getBool("solid");
+    if (const std::string problem = physicalProblem(o); !problem.empty())
+      throw error(e, "<" + std::string(e->Name()) + ">: " + problem);
     return o;
   }
 
@@ -352,6 +360,29 @@ class Parser {
 };
 
 }  // namespace
+
+std::string physicalProblem(const ObjectSpec& o) {
+  using annevo::numberText;
+  auto outside = [](double v, double lo, double hi) { return !(v >= lo && v <= hi); };
+  const std::string range = "[" + numberText(kMinSize) + ", " + numberText(kMaxSize) + "] m";
+  if (o.shape == ObjectSpec::Shape::Box) {
+    for (double edge : {o.size.x, o.size.y, o.size.z})
+      if (outside(edge, kMinSize, kMaxSize)) return "edge length " + numberText(edge) + " m; expected " + range;
+  } else {
+    if (outside(o.radius, kMinSize, kMaxSize)) return "radius " + numberText(o.radius) + " m; expected " + range;
+    if (o.shape == ObjectSpec::Shape::Cylinder && outside(o.height, kMinSize, kMaxSize))
+      return "height " + numberText(o.height) + " m; expected " + range;
+  }
+  if (o.mass != 0 && outside(o.mass, kMinMass, kMaxMass))
+    return "mass " + numberText(o.mass) + " kg; expected 0 (fixed) or a mass in [" + numberText(kMinMass) + ", " +
+           numberText(kMaxMass) + "] kg (ODE's rigid-body solver fails on lighter bodies)";
+  for (double c : {o.position.x, o.position.y, o.position.z})
+    if (outside(c, -kCoordinate, kCoordinate))
+      return "position " + numberText(c) + " m; expected [" + numberText(-kCoordinate) + ", " +
+             numberText(kCoordinate) + "]";
+  if (!std::isfinite(o.yaw)) return "yaw is not a finite number";
+  return "";
+}
 
 std::vector<std::string> pluginSearchPath(const PluginTrust& trust) {
   std::vector<std::string> dirs = trust.folders;

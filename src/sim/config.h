@@ -121,6 +121,11 @@ void resolveControllerType(ControllerSpec& spec, const std::string& scenarioDir,
 // not trusted.
 std::string resolvePluginPath(const std::string& path, const std::string& scenarioDir, const PluginTrust& trust,
                               const std::string& file, int line);
+// What is wrong with a body's physical values for ODE (sizes, mass,
+// position; docs/scenario-format.md, "Physical ranges"), or "" when nothing.
+// The scenario parser and GameManager::addObject check every body with it.
+std::string physicalProblem(const ObjectSpec& object);
+
 // The trusted plugin folders in search order (see PluginTrust).
 std::vector<std::string> pluginSearchPath(const PluginTrust& trust = {});
 

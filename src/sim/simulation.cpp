@@ -178,6 +178,7 @@ struct Simulation::Impl : GameManager {
 
   void step() {
     detail::ensureOdeThread();
+    const detail::OdeFileScope odeScope(scenario.file);
     if (!started) {
       started = true;
       sendMessage(event(MessageType::Start));
@@ -289,6 +290,7 @@ Simulation::Impl::Impl(const Scenario& s, RunOptions o)
       scene(annevo::deriveSeed(runSeed, {nameHash("sensor-noise")})),
       bus([this](const Message& m) { deliver(m); }) {
   detail::ensureOdeThread();
+  const detail::OdeFileScope odeScope(scenario.file);
   auto arena = std::make_unique<ArenaImpl>(*this);
   arenaComponent = arena.get();
   arenaBase = arena.get();

@@ -4,13 +4,53 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdarg>
+#include <cstdio>
 #include <mutex>
+
+#include "annevo/error.h"
 
 namespace sim::detail {
 
+namespace {
+
+thread_local const std::string* odeFile = nullptr;
+
+std::string odeText(int num, const char* msg, va_list ap) {
+  char text[1024];
+  std::vsnprintf(text, sizeof text, msg ? msg : "", ap);
+  return std::to_string(num) + ": " + text;
+}
+
+// ODE's dError and dDebug abort the process when their handler returns: these
+// never return, they throw.
+[[noreturn]] void odeFailure(const char* kind, int num, const char* msg, va_list ap) {
+  throw annevo::UserError(std::string("the physics engine (ODE) failed (") + kind + " " + odeText(num, msg, ap) +
+                              "); expected physical values ODE can handle: see docs/scenario-format.md, "
+                              "\"Physical ranges\"",
+                          odeFile ? *odeFile : std::string());
+}
+
+extern "C" void onOdeError(int num, const char* msg, va_list ap) { odeFailure("error", num, msg, ap); }
+extern "C" void onOdeDebug(int num, const char* msg, va_list ap) { odeFailure("internal error", num, msg, ap); }
+extern "C" void onOdeMessage(int num, const char* msg, va_list ap) {
+  const std::string where = odeFile ? *odeFile + ": " : std::string();
+  std::fprintf(stderr, "%sODE warning %s\n", where.c_str(), odeText(num, msg, ap).c_str());
+}
+
+}  // namespace
+
+OdeFileScope::OdeFileScope(const std::string& file) : previous_(odeFile) { odeFile = &file; }
+OdeFileScope::~OdeFileScope() { odeFile = previous_; }
+
 void ensureOdeThread() {
   static std::once_flag once;
-  std::call_once(once, [] { dInitODE2(0); });
+  std::call_once(once, [] {
+    dInitODE2(0);
+    dSetErrorHandler(onOdeError);
+    dSetDebugHandler(onOdeDebug);
+    dSetMessageHandler(onOdeMessage);
+  });
   thread_local bool allocated = false;
   if (!allocated) {
     dAllocateODEDataForThread(dAllocateMaskAll);
@@ -145,6 +185,8 @@ void PhysicsWorld::destroyBody(Body& b) {
 }
 
 ObjectId PhysicsWorld::addObject(const ObjectSpec& spec) {
+  if (const std::string problem = physicalProblem(spec); !problem.empty())
+    throw annevo::UserError("object '" + spec.name + "' added by a plugin: " + problem);
   const ObjectId id = nextObjectId_++;
   objects_.push_back(makeBody(spec, GeomTag::Kind::Object, id));
   return id;

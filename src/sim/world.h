@@ -21,8 +21,24 @@
 namespace sim::detail {
 
 // Makes ODE usable in the calling thread (dInitODE2 once per process,
-// dAllocateODEDataForThread once per thread).
+// dAllocateODEDataForThread once per thread). The first call also sets ODE's
+// error, debug and message handlers: ODE's errors and failed internal
+// assertions (which would abort the process) become an annevo::UserError
+// naming the scenario file of the innermost OdeFileScope of the thread, and
+// ODE's messages (warnings) go to stderr with that file name.
 void ensureOdeThread();
+
+// While alive, ODE failures in this thread name `file` (the scenario).
+class OdeFileScope {
+ public:
+  explicit OdeFileScope(const std::string& file);
+  ~OdeFileScope();
+  OdeFileScope(const OdeFileScope&) = delete;
+  OdeFileScope& operator=(const OdeFileScope&) = delete;
+
+ private:
+  const std::string* previous_;
+};
 
 struct GeomTag {
   enum class Kind { Ground, Wall, MapBody, Object, Chassis, Wheel, Caster };
