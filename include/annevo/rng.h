@@ -48,6 +48,7 @@ class Rng {
   void reseed(std::uint64_t seed) {
     std::uint64_t x = seed;
     for (auto& w : s_) w = splitmix64(x);
+    hasSpare_ = false;  // a normal cached from the old stream belongs to it
   }
 
   static constexpr result_type min() { return 0; }

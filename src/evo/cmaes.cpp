@@ -31,6 +31,10 @@ std::string_view toString(CmaEsStop stop) {
       return "noeffectcoord";
     case CmaEsStop::TolUpSigma:
       return "tolupsigma";
+    case CmaEsStop::Stagnation:
+      return "stagnation";
+    case CmaEsStop::NoProgress:
+      return "noprogress";
   }
   return "?";
 }

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <limits>
+#include <set>
+#include <string_view>
 #include <vector>
 
 #include "annevo/rng.h"
@@ -159,6 +161,16 @@ TEST(IpopCmaEs, AFlatFunctionStopsTheRunAndTheRestartDoublesLambda) {
   EXPECT_EQ(lambdas[2], 4 * lambda0);
   EXPECT_TRUE(ipop.lastStop() == evo::CmaEsStop::EqualFunValues || ipop.lastStop() == evo::CmaEsStop::TolFun)
       << toString(ipop.lastStop());
+}
+
+TEST(CmaEs, EveryStopReasonHasItsOwnName) {
+  std::set<std::string_view> names;
+  for (int k = 0; k <= static_cast<int>(evo::CmaEsStop::NoProgress); ++k) {
+    const std::string_view name = evo::toString(static_cast<evo::CmaEsStop>(k));
+    EXPECT_NE(name, "?") << k;
+    names.insert(name);
+  }
+  EXPECT_EQ(names.size(), static_cast<std::size_t>(evo::CmaEsStop::NoProgress) + 1);
 }
 
 TEST(CmaEs, MisuseIsAProgrammerError) {
