@@ -3,7 +3,8 @@
 //
 // Host: N e-pucks with their full default outfit (8 infrared rays, a 32-pixel
 // camera = 32 rays, 3 ground sensors), scripted controllers driving circles,
-// in a walled arena; one Simulation::step() per iteration (messages, motors,
+// in a walled arena of the same density at every size (4 robots per m^2);
+// one Simulation::step() per iteration (messages, motors,
 // collisions, dWorldQuickStep, sensors with noise).
 // Bare: the same chassis/wheel/caster bodies, hinge motors, walls, contact
 // parameters and 40 rays per robot per step, written directly against ODE.
@@ -27,15 +28,17 @@ namespace {
 
 constexpr double kDt = 0.01;
 
-double arenaSize(int robots) { return robots == 1 ? 1.0 : 3.0; }
+// The same density at every size: 4 robots per m^2 (a square arena of
+// 0.5 m x sqrt(N)), the robots on a grid filling it; one robot in a 1 m arena.
+double arenaSize(int robots) { return robots == 1 ? 1.0 : 0.5 * std::sqrt(robots); }
 
-// Grid positions, 0.3 m apart, centred.
 std::vector<std::pair<double, double>> positions(int robots) {
   std::vector<std::pair<double, double>> out;
   const int side = static_cast<int>(std::ceil(std::sqrt(robots)));
+  const double spacing = robots == 1 ? 0.0 : arenaSize(robots) / side;
   for (int i = 0; i < robots; ++i) {
-    const double x = (i % side - (side - 1) / 2.0) * 0.3;
-    const double y = (i / side - (side - 1) / 2.0) * 0.3;
+    const double x = (i % side - (side - 1) / 2.0) * spacing;
+    const double y = (i / side - (side - 1) / 2.0) * spacing;
     out.push_back({x, y});
   }
   return out;
@@ -229,8 +232,8 @@ void BM_BareOde(benchmark::State& state) {
   state.counters["robots"] = n;
 }
 
-BENCHMARK(BM_Host)->Arg(1)->Arg(10)->Arg(50)->MinTime(1.0);
-BENCHMARK(BM_BareOde)->Arg(1)->Arg(10)->Arg(50)->MinTime(1.0);
+BENCHMARK(BM_Host)->Arg(1)->Arg(10)->Arg(50)->Arg(100)->Arg(200)->MinTime(1.0);
+BENCHMARK(BM_BareOde)->Arg(1)->Arg(10)->Arg(50)->Arg(100)->Arg(200)->MinTime(1.0);
 
 // Collects steps/s to print the host/bare ratios after the usual table.
 class RatioReporter : public bench::CheckedReporter {
@@ -264,6 +267,13 @@ int main(int argc, char** argv) {
     const double hw = reporter.hostWall[n], bw = reporter.bareWall.count(n) ? reporter.bareWall[n] : 0;
     std::printf("%6d  %8.0f (%7.0f)  %8.0f (%7.0f)  %10.2f (%5.2f)  %10.0f (%6.0f)\n", n, h, hw, b, bw,
                 h > 0 ? b / h : 0, hw > 0 ? bw / hw : 0, h * kDt, hw * kDt);
+  }
+  // Cost per robot and simulated second, relative to 10 robots (1.0 = flat).
+  if (reporter.host.count(10)) {
+    const double per10 = 1.0 / (reporter.host[10] * 10);
+    std::printf("\nhost CPU time per robot-step relative to 10 robots (same density):\n");
+    for (const auto& [n, h] : reporter.host)
+      if (n > 10) std::printf("%6d robots: %.2f x\n", n, 1.0 / (h * n) / per10);
   }
   benchmark::Shutdown();
   return reporter.exitCode();

@@ -77,7 +77,9 @@ void Scene::reset(std::uint64_t tick) {
 void Scene::advance(double dt, std::uint64_t newTick) {
   for (auto& r : bodies_) r->applyActuators();
   world_->step(dt);
+  world_->buildRayIndex();  // nothing moves until the sensors have read
   for (auto& r : bodies_) r->updateSensors(noise_, newTick, static_cast<double>(newTick) * timeStep_);
+  world_->dropRayIndex();
 }
 
 void Scene::recordRays(bool on) {

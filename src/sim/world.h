@@ -82,6 +82,17 @@ class PhysicsWorld {
   void selectRayCandidates(const double box[6], int excludeRobot);
   RayHit castCandidateRay(const dVector3 origin, const dVector3 dir, double length);
 
+  // A grid over the geoms' bounding boxes, for the rays of all sensors of one
+  // tick: Scene::advance builds it after the physics step (nothing moves
+  // while the sensors read) and drops it after the sensors. While it exists,
+  // selectRayCandidates only notes the robot to skip, and castCandidateRay
+  // walks the grid's cells along the ray, nearest first, and stops once a hit
+  // lies before the next cell: a sensor's cost no longer grows with the
+  // number of bodies in the arena. Same hits as without it (the nearest, and
+  // of equally near ones the first in the space's order).
+  void buildRayIndex();
+  void dropRayIndex() { index_.valid = false; }
+
   // Floor colour at (x, y): the last patch containing it, else the floor; black
   // outside the floor.
   Color floorColorAt(double x, double y) const;
@@ -142,6 +153,24 @@ class PhysicsWorld {
     dReal aabb[6];
   };
   std::vector<Candidate> candidates_;
+  int candidatesExclude_ = -1;
+
+  struct RayIndex {
+    bool valid = false;
+    double x0 = 0, y0 = 0, cell = 0;  // the grid's corner and cell size, m
+    int nx = 0, ny = 0;
+    std::vector<Candidate> geoms;    // the space's geoms in its order
+    std::vector<int> robot;          // their robots (-1: none)
+    std::vector<int> cellStart;      // cell c holds cellGeoms[cellStart[c] .. cellStart[c + 1])
+    std::vector<int> cellGeoms;      // geom indices, ascending within a cell
+    std::vector<int> always;         // geoms too large for cells (floor, long walls)
+    std::vector<std::uint32_t> seen;  // per geom: the ray that last tested it
+    std::uint32_t stamp = 0;
+  };
+  RayIndex index_;
+  RayHit castIndexedRay(const dVector3 origin, const dVector3 dir, double length);
+  // Sets ray_ to origin + t dir, 0 <= t <= length; lo/hi: its bounding box.
+  void aimRay(const dVector3 origin, const dVector3 dir, double length, double lo[3], double hi[3]);
 
   // castRay scratch
   int rayExclude_ = -1;
