@@ -121,9 +121,37 @@ struct BenchmarkJob {
   RunConfig config;
   std::vector<std::optional<RunResult>> known;  // by run index; may be shorter than config.runs
 };
+//
+// `executor`, when given, does the runs instead of this process's threads
+// (e.g. distributed::RunDispatcher, over the ranks of an MPI job); the
+// bookkeeping (known runs, jobDone, progress) stays here.
+struct PendingRun {
+  std::size_t job = 0;
+  std::size_t run = 0;
+};
+class RunExecutor;
 std::vector<std::vector<RunResult>> runBenchmarks(
     const std::vector<BenchmarkJob>& jobs, unsigned threads, const ProgressCallback& progress = {},
-    const std::function<void(std::size_t job, const std::vector<RunResult>&)>& jobDone = {});
+    const std::function<void(std::size_t job, const std::vector<RunResult>&)>& jobDone = {},
+    RunExecutor* executor = nullptr);
+
+// Run `p.run` of job `p.job` exactly as runBenchmarks does it (the run's
+// derived seed, the job's cap and generalization), evaluating its batches on
+// `threads` threads; result.run is set. What an executor calls for each run.
+RunResult runPending(const std::vector<BenchmarkJob>& jobs, PendingRun p, unsigned threads);
+
+// Who does the runs runBenchmarks has to do. execute() does every run of
+// `pending` and calls, serialised, `evaluations(n)` (progress: n networks
+// counted) any number of times and `finished(k, result)` once for each
+// pending[k] that ran to its end. A run that threw is not finished; the
+// first such exception is rethrown once no run is in progress any more.
+class RunExecutor {
+ public:
+  virtual ~RunExecutor() = default;
+  virtual void execute(const std::vector<BenchmarkJob>& jobs, const std::vector<PendingRun>& pending, unsigned threads,
+                       const std::function<void(std::uint64_t)>& evaluations,
+                       const std::function<void(std::size_t, RunResult&&)>& finished) = 0;
+};
 
 // The thread count `threads` stands for (0: all cores, at least 1); more than
 // kMaxThreads is a UserError (a typo, not a machine).

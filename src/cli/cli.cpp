@@ -22,6 +22,8 @@ int runMain(const std::string& program, CLI::App& app, int argc, char** argv, co
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::Success&) {
+    return 0;  // e.g. a command that runs on another MPI rank only (annevo)
   } catch (const CLI::ParseError& e) {
     // A bad flag is a user's mistake like any other: CLI11's message, exit 2.
     app.exit(e);

@@ -252,10 +252,68 @@ std::vector<RunResult> runBenchmark(const Task& task, const RunConfig& config, c
   return std::move(all.front());
 }
 
+RunResult runPending(const std::vector<BenchmarkJob>& jobs, PendingRun p, unsigned threads) {
+  const RunConfig& config = jobs.at(p.job).config;
+  RunResult result = runOnce(*jobs[p.job].task, config.algorithm, annevo::deriveSeed(config.seed, {p.run}),
+                             config.maxEvaluations, threads, config.computeGeneralization);
+  result.run = p.run;
+  return result;
+}
+
+namespace {
+
+// The default executor: this process's threads. `outer` workers take whole
+// runs; each evaluates its batches on `inner` threads (itself plus inner - 1
+// helpers).
+class ThreadExecutor final : public RunExecutor {
+ public:
+  void execute(const std::vector<BenchmarkJob>& jobs, const std::vector<PendingRun>& pending, unsigned threads,
+               const std::function<void(std::uint64_t)>& evaluations,
+               const std::function<void(std::size_t, RunResult&&)>& finished) override {
+    const unsigned outer = static_cast<unsigned>(std::min<std::size_t>(threads, pending.size()));
+    const unsigned inner = std::max(1u, threads / outer);
+    std::mutex mutex;  // serialises the callbacks
+    std::atomic<std::size_t> next{0};
+    std::vector<std::exception_ptr> errors(pending.size());
+    auto worker = [&] {
+      std::optional<BatchPool> pool;
+      if (inner > 1) pool.emplace(inner - 1);
+      for (std::size_t k = next.fetch_add(1); k < pending.size(); k = next.fetch_add(1)) {
+        const auto [j, r] = pending[k];
+        const RunConfig& config = jobs[j].config;
+        try {
+          RunResult result =
+              runWith(*jobs[j].task, config.algorithm, annevo::deriveSeed(config.seed, {r}), config.maxEvaluations,
+                      pool ? &*pool : nullptr, config.computeGeneralization, [&](std::uint64_t n) {
+                        std::lock_guard lock(mutex);
+                        evaluations(n);
+                      });
+          result.run = r;
+          std::lock_guard lock(mutex);
+          finished(k, std::move(result));
+        } catch (...) {
+          errors[k] = std::current_exception();
+        }
+      }
+    };
+    if (outer == 1) {
+      worker();
+    } else {
+      std::vector<std::thread> workers;
+      for (unsigned w = 0; w < outer; ++w) workers.emplace_back(worker);
+      for (std::thread& t : workers) t.join();
+    }
+    for (const std::exception_ptr& e : errors)
+      if (e) std::rethrow_exception(e);
+  }
+};
+
+}  // namespace
+
 std::vector<std::vector<RunResult>> runBenchmarks(
     const std::vector<BenchmarkJob>& jobs, unsigned threadCount, const ProgressCallback& progress,
-    const std::function<void(std::size_t, const std::vector<RunResult>&)>& jobDone) {
-  std::vector<std::pair<std::size_t, std::size_t>> pairs;  // (job, run), job-major
+    const std::function<void(std::size_t, const std::vector<RunResult>&)>& jobDone, RunExecutor* executor) {
+  std::vector<PendingRun> pending;  // job-major
   std::vector<std::vector<RunResult>> results(jobs.size());
   for (std::size_t j = 0; j < jobs.size(); ++j) {
     const RunConfig& config = jobs[j].config;
@@ -268,67 +326,36 @@ std::vector<std::vector<RunResult>> runBenchmarks(
         results[j][r] = *jobs[j].known[r];
         results[j][r].run = r;
       } else {
-        pairs.emplace_back(j, r);
+        pending.push_back({j, r});
       }
     }
   }
   std::vector<std::size_t> remaining(jobs.size(), 0);
-  for (const auto& [j, r] : pairs) ++remaining[j];
+  for (const PendingRun& p : pending) ++remaining[p.job];
   if (jobDone)
     for (std::size_t j = 0; j < jobs.size(); ++j)
       if (remaining[j] == 0) jobDone(j, results[j]);
-  if (pairs.empty()) return results;
+  if (pending.empty()) return results;
 
-  // Threads: `outer` workers take whole runs; each evaluates its batches on
-  // `inner` threads (itself plus inner - 1 helpers).
   unsigned threads = resolveThreads(threadCount);
   for (std::size_t j = 0; j < jobs.size(); ++j)
     if (remaining[j] > 0 && !jobs[j].task->threadSafe()) threads = 1;  // every evaluation on this thread
-  const unsigned outer = static_cast<unsigned>(std::min<std::size_t>(threads, pairs.size()));
-  const unsigned inner = std::max(1u, threads / outer);
 
-  std::mutex progressMutex;  // guards state, remaining and the callbacks
   Progress state;
-  state.runs = pairs.size();
-  auto report = [&](std::uint64_t evaluations, std::optional<std::size_t> finishedJob) {
-    std::lock_guard lock(progressMutex);
-    state.evaluations += evaluations;
-    if (finishedJob) {
-      ++state.runsDone;
-      // Every run of the job wrote its result before taking this lock.
-      if (--remaining[*finishedJob] == 0 && jobDone) jobDone(*finishedJob, results[*finishedJob]);
-    }
+  state.runs = pending.size();
+  auto evaluations = [&](std::uint64_t n) {
+    state.evaluations += n;
     if (progress) progress(state);
   };
-
-  std::atomic<std::size_t> next{0};
-  std::vector<std::exception_ptr> errors(pairs.size());
-  auto worker = [&] {
-    std::optional<BatchPool> pool;
-    if (inner > 1) pool.emplace(inner - 1);
-    for (std::size_t k = next.fetch_add(1); k < pairs.size(); k = next.fetch_add(1)) {
-      const auto [j, r] = pairs[k];
-      const RunConfig& config = jobs[j].config;
-      try {
-        results[j][r] = runWith(*jobs[j].task, config.algorithm, annevo::deriveSeed(config.seed, {r}),
-                                config.maxEvaluations, pool ? &*pool : nullptr, config.computeGeneralization,
-                                [&](std::uint64_t n) { report(n, std::nullopt); });
-        results[j][r].run = r;
-      } catch (...) {
-        errors[k] = std::current_exception();
-      }
-      report(0, j);
-    }
+  auto finished = [&](std::size_t k, RunResult&& result) {
+    const std::size_t j = pending[k].job;
+    results[j][pending[k].run] = std::move(result);
+    ++state.runsDone;
+    if (--remaining[j] == 0 && jobDone) jobDone(j, results[j]);
+    if (progress) progress(state);
   };
-  if (outer == 1) {
-    worker();
-  } else {
-    std::vector<std::thread> workers;
-    for (unsigned w = 0; w < outer; ++w) workers.emplace_back(worker);
-    for (std::thread& t : workers) t.join();
-  }
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
+  ThreadExecutor local;
+  (executor ? *executor : static_cast<RunExecutor&>(local)).execute(jobs, pending, threads, evaluations, finished);
   return results;
 }
 

@@ -28,6 +28,7 @@
 #include "annevo/number_text.h"
 #include "cli.h"
 #include "commands.h"
+#include "distributed/runs.h"
 #include "evo/factory.h"
 #include "tasks/experiment.h"
 #include "tasks/runner.h"
@@ -159,9 +160,13 @@ void benchmark(const BenchmarkCommand& o) {
     if (params.count(name)) throw annevo::UserError("--param " + name + " given twice");
     params[name] = value;
   }
-  const unsigned threads = static_cast<unsigned>(o.threads.parse().getInt("threads"));
+  distributed::Cluster& cluster = distributed::Cluster::current();
+  const unsigned threads =
+      distributed::threadsPerRank(cluster, static_cast<unsigned>(o.threads.parse().getInt("threads")));
   const tasks::Benchmark b = tasks::prepare(tasks::Setting::from(o.settings.parse(), params), paramFlags);
   checkOutputPath(o.jsonOut, "--json");
+  const std::vector<tasks::BenchmarkJob> jobs{{b.task.get(), b.runConfig(threads), {}}};
+  if (!cluster.root()) return distributed::serveRuns(cluster, jobs, threads);  // an MPI worker rank
   if (!o.winnersDir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(o.winnersDir, ec);
@@ -172,7 +177,10 @@ void benchmark(const BenchmarkCommand& o) {
   std::vector<tasks::RunResult> results;
   {
     ProgressLine progress("");
-    results = tasks::runBenchmark(*b.task, b.runConfig(threads), progress.callback());
+    std::optional<distributed::RunDispatcher> ranks;  // in an MPI job
+    if (cluster.distributed()) ranks.emplace(cluster);
+    results =
+        std::move(tasks::runBenchmarks(jobs, threads, progress.callback(), {}, ranks ? &*ranks : nullptr).front());
   }
   const tasks::Summary sum = tasks::summarize(results);
   const tasks::Setting& s = b.setting;
@@ -241,7 +249,9 @@ struct ExperimentCommand {
 
 void experiment(const ExperimentCommand& o) {
   const annevo::ParamMap overrides = o.runs.given();
-  const unsigned threads = static_cast<unsigned>(o.threads.parse().getInt("threads"));
+  distributed::Cluster& cluster = distributed::Cluster::current();
+  const unsigned threads =
+      distributed::threadsPerRank(cluster, static_cast<unsigned>(o.threads.parse().getInt("threads")));
   o.runs.parse();  // checks --runs before the file is read
   const tasks::Experiment ex = tasks::readExperiment(o.file, overrides);
   checkOutputPath(o.jsonOut, "--json");
@@ -254,6 +264,7 @@ void experiment(const ExperimentCommand& o) {
 
   const std::vector<tasks::Benchmark> rows = tasks::prepareRows(ex);  // every row checked before any runs
   if (o.checkOnly) {
+    if (!cluster.root()) return;
     std::cout << o.file << ": " << ex.rows.size() << " row" << (ex.rows.size() == 1 ? "" : "s") << " OK\n";
     return;
   }
@@ -274,6 +285,7 @@ void experiment(const ExperimentCommand& o) {
     runsTotal += rows[r].setting.runs;
     jobs.push_back(std::move(job));
   }
+  if (!cluster.root()) return distributed::serveRuns(cluster, jobs, threads);  // an MPI worker rank
 
   const std::vector<std::string> header = tasks::tableHeader(ex);
   const std::size_t ours = ex.columns.size();
@@ -309,7 +321,11 @@ void experiment(const ExperimentCommand& o) {
     for (; printed < rows.size() && rowsDone[printed]; ++printed) printLine(table[printed]);
     std::cout.flush();
   };
-  tasks::runBenchmarks(jobs, threads, progress.callback(), rowDone);  // every row reported by rowDone
+  {
+    std::optional<distributed::RunDispatcher> ranks;  // in an MPI job
+    if (cluster.distributed()) ranks.emplace(cluster);
+    tasks::runBenchmarks(jobs, threads, progress.callback(), rowDone, ranks ? &*ranks : nullptr);  // rows: rowDone
+  }
 
   if (!o.jsonOut.empty()) writeText(o.jsonOut, tasks::experimentJson(ex, rowsDone, true, reused).dump(2) + "\n");
   if (!o.markdownOut.empty()) {

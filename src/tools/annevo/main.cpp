@@ -1,6 +1,9 @@
 // annevo — command-line tool: networks, algorithms, benchmarks, experiments, reports.
+#include <string>
+
 #include "cli.h"
 #include "commands.h"
+#include "distributed/cluster.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"annevo: evolve recurrent neural networks (RTNN) and compare the algorithms"};
@@ -9,5 +12,13 @@ int main(int argc, char** argv) {
   annevo::tool::registerNetCommands(app);
   annevo::tool::registerEvoCommands(app);
   annevo::tool::registerReportCommand(app);
-  return annevo::cli::runMain("annevo", app, argc, argv);
+  // Started by mpirun: benchmark and experiment spread their runs over the
+  // ranks (docs/cluster.md); every other command runs on rank 0 alone.
+  distributed::Cluster& cluster = distributed::Cluster::join(argc, argv);
+  if (!cluster.root())
+    for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+      if (sub->get_name() != "benchmark" && sub->get_name() != "experiment")
+        sub->preparse_callback([](std::size_t) { throw CLI::Success(); });
+  const std::string program = cluster.root() ? "annevo" : "annevo (rank " + std::to_string(cluster.rank()) + ")";
+  return cluster.leave(annevo::cli::runMain(program, app, argc, argv));
 }
