@@ -20,6 +20,17 @@ annevo_test_folder(tools rtnn)
 # The exported C (annevo net export), compiled with the system's C compilers.
 annevo_test_folder(export rtnn)
 add_subdirectory(report)
+# annevo over MPI ranks (ctest -L mpi): runs the built annevo under mpirun.
+if(ANNEVO_HAVE_MPI AND MPIEXEC_EXECUTABLE)
+  file(GLOB mpi_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.cpp)
+  add_executable(test_mpi ${mpi_sources})
+  target_link_libraries(test_mpi PRIVATE distributed rtnn nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_mpi PRIVATE ANNEVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ANNEVO_BINARY_DIR="${PROJECT_BINARY_DIR}" ANNEVO_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  gtest_discover_tests(test_mpi DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS mpi
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  add_dependencies(test_mpi annevo)
+endif()
 if(ANNEVO_BUILD_SIM)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
     add_subdirectory(sim)

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "../command_util.h"
 #include "ann/nn_io.h"
 
 namespace {
@@ -17,37 +18,15 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct Result {
-  int exitCode = -1;
-  std::string output;  // stdout and stderr
-};
+using test_util::readFile;
+using test_util::Result;
 
 Result annevo(const std::string& args) {
-  const std::string command = std::string(ANNEVO_BINARY_DIR) + "/src/tools/annevo " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  char buf[4096];
-  for (std::size_t n; (n = fread(buf, 1, sizeof buf, pipe)) > 0;) r.output.append(buf, n);
-  const int status = pclose(pipe);
-  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return test_util::runShell(std::string(ANNEVO_BINARY_DIR) + "/src/tools/annevo " + args);
 }
 
 // A fresh, empty directory for one test.
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::path(testing::TempDir()) / ("annevo_evo_cli_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch(const std::string& name) { return test_util::scratchDir("annevo_evo_cli_", name); }
 
 TEST(EvoCli, RandomSearchSolvesSinglePoleWithVelocitiesInEveryRun) {
   const fs::path dir = scratch("spv");
