@@ -14,6 +14,7 @@ option(ANNEVO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(ANNEVO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ANNEVO_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(ANNEVO_BUILD_SIM "Build the swarmsim host and the libann.so plugin (needs ODE, OSG, TinyXML2)" ON)
+option(ANNEVO_FUZZ "Build the libFuzzer targets (clang only; docs/fuzzing.md): every library instrumented" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # Assertions (programmer mistakes, STYLE.md 6) stay on in every build type.
@@ -23,6 +24,18 @@ string(REPLACE "-O2" "-O3" CMAKE_CXX_FLAGS_RELWITHDEBINFO "${CMAKE_CXX_FLAGS_REL
 
 if(ANNEVO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The fuzz build (scripts/fuzz.sh): the libraries under test are compiled with
+# coverage instrumentation for libFuzzer plus AddressSanitizer and UBSan (any
+# undefined behaviour aborts); only the fuzz targets link libFuzzer itself.
+if(ANNEVO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ANNEVO_FUZZ needs clang: CC=clang CXX=clang++ cmake -DANNEVO_FUZZ=ON ...")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -89,6 +102,9 @@ if(ANNEVO_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+if(ANNEVO_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(ANNEVO_BUILD_BENCH)
   find_package(benchmark REQUIRED)

@@ -42,12 +42,19 @@ if(ANNEVO_BUILD_SIM)
     add_subdirectory(ros)
   endif()
 endif()
-# libFuzzer target for the .dot reader, when clang is the compiler.
-if(CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_nninput.cpp)
-  add_executable(fuzz_nninput fuzz/fuzz_nninput.cpp)
-  target_compile_options(fuzz_nninput PRIVATE -fsanitize=fuzzer,address)
-  target_link_options(fuzz_nninput PRIVATE -fsanitize=fuzzer,address)
-  target_link_libraries(fuzz_nninput PRIVATE rtnn)
+# The libFuzzer targets (docs/fuzzing.md), when clang is installed: built with
+# -DANNEVO_FUZZ=ON in build/fuzz by scripts/fuzz.sh, then each runs a short
+# fixed number of inputs from its seed corpus on (ctest label fuzz).
+find_program(ANNEVO_CLANGXX clang++)
+find_program(ANNEVO_CLANG clang)
+if(ANNEVO_CLANGXX AND ANNEVO_CLANG)
+  set(fuzz_script ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh --build-dir ${PROJECT_BINARY_DIR}/fuzz)
+  add_test(NAME fuzz_build COMMAND ${fuzz_script} --build-only)
+  set_tests_properties(fuzz_build PROPERTIES LABELS fuzz FIXTURES_SETUP fuzz_build TIMEOUT 1800 COST 9000)
+  foreach(target nninput scenario experiment)
+    add_test(NAME fuzz_${target} COMMAND ${fuzz_script} --no-build --fresh --runs 2000 ${target})
+    set_tests_properties(fuzz_${target} PROPERTIES LABELS fuzz FIXTURES_REQUIRED fuzz_build TIMEOUT 600)
+  endforeach()
 endif()
 # The CLI tests run the built annevo binary.
 if(TARGET test_tools AND TARGET annevo)

@@ -445,7 +445,8 @@ ParamValue parseValue(const ParamSpec& spec, std::string_view raw, const ParamOr
 }
 
 ParamSet parseParams(const std::vector<ParamSpec>& specs, const ParamMap& given, const ParamOrigin& origin) {
-  for (const auto& [name, value] : given) {
+  for (const auto& entry : given) {
+    const std::string& name = entry.first;  // a plain name: clang 14 lambdas cannot capture bindings
     if (std::none_of(specs.begin(), specs.end(), [&](const ParamSpec& s) { return s.name == name; })) {
       std::vector<std::string> names;
       for (const ParamSpec& s : specs) names.push_back(origin.display(s.name));
@@ -474,9 +475,10 @@ ParamSet parseParams(const std::vector<ParamSpec>& specs, const ParamMap& given,
 std::pair<ParamSet, ParamMap> parseKnown(const std::vector<ParamSpec>& specs, const ParamMap& given,
                                          const ParamOrigin& origin) {
   ParamMap known, rest;
-  for (const auto& [name, value] : given) {
+  for (const auto& entry : given) {
+    const std::string& name = entry.first;
     const bool declared = std::any_of(specs.begin(), specs.end(), [&](const ParamSpec& s) { return s.name == name; });
-    (declared ? known : rest)[name] = value;
+    (declared ? known : rest)[name] = entry.second;
   }
   return {parseParams(specs, known, origin), std::move(rest)};
 }

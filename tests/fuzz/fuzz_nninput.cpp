@@ -1,8 +1,7 @@
 // libFuzzer target for NNInput::readFromString (docs/dot-format.md): any bytes
 // must either load or raise annevo::UserError — no crash, leak, hang or other
 // exception. A file that loads must save and load back to the same network.
-//   CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DANNEVO_BUILD_SIM=OFF
-//   ninja -C build-fuzz fuzz_nninput && build-fuzz/tests/fuzz_nninput -max_total_time=60 CORPUS examples/nets
+// Built with -DANNEVO_FUZZ=ON; run by scripts/fuzz.sh (docs/fuzzing.md).
 #include <cstddef>
 #include <cstdint>
 #include <string>
