@@ -19,6 +19,8 @@ annevo_test_folder(tasks tasks rtnn)
 annevo_test_folder(tools rtnn)
 # The exported C (annevo net export), compiled with the system's C compilers.
 annevo_test_folder(export rtnn)
+# docs/results regenerates: settings, pages and cheap re-runs (label results).
+annevo_test_folder(results tasks rtnn)
 add_subdirectory(report)
 # annevo over MPI ranks (ctest -L mpi): runs the built annevo under mpirun.
 if(ANNEVO_HAVE_MPI AND MPIEXEC_EXECUTABLE)

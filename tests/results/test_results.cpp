@@ -1,0 +1,260 @@
+// The published results (docs/results) must regenerate from the shipped
+// files with this build (ctest label results). For every result file
+// docs/results/data/NAME.json, written by `annevo experiment FILE --json`:
+//  - RecordedSetting: the experiment file it names, read by this build, gives
+//    row for row the setting recorded (every key and every algorithm
+//    parameter recorded, defaults filled in), so a changed default or a
+//    changed file shows here;
+//  - PageTable: the page's table is what the recorded runs print (the
+//    `--markdown` table, or the figures a page script prints);
+//  - Rerun: a few cheap recorded runs (among the first runs of the first and
+//    the last row), re-run with the recorded seed and cap, give exactly the
+//    recorded result (a run depends only on its setting and seed).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "annevo/rng.h"
+#include "tasks/experiment.h"
+#include "tasks/runner.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const fs::path kSource = ANNEVO_SOURCE_DIR;
+const fs::path kResults = kSource / "docs/results";
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  EXPECT_TRUE(in) << "cannot open " << path;
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// How a result file's page shows it.
+enum class PageKind {
+  Table,     // the `annevo experiment --markdown` table of the file
+  Script,    // the table lines printed by a script in docs/results from the file
+  Summaries  // a hand-made table: every row's solved count and mean, as "1,234"
+};
+
+struct Published {
+  std::string data;  // docs/results/data/NAME.json
+  std::string page;  // docs/results/PAGE.md
+  PageKind kind;
+  std::string script;  // PageKind::Script
+};
+
+// Every result file and the page made from it. A new file in data/ must be
+// added here (AllResultFilesAreChecked).
+const std::vector<Published>& published() {
+  static const std::vector<Published> list = {
+      {"table_6_3", "eant_table_6_3", PageKind::Table, ""},
+      {"table_6_4", "eant_table_6_4", PageKind::Table, ""},
+      {"table_A_1_1", "eant_table_A_1_1", PageKind::Table, ""},
+      {"table_A_1_2", "eant_table_A_1_2", PageKind::Table, ""},
+      {"table_A_1_3", "eant_table_A_1_3", PageKind::Table, ""},
+      {"table_A_2_1", "gnarl_A_2_1", PageKind::Table, ""},
+      {"table_A_2_2", "gnarl_A_2_2", PageKind::Table, ""},
+      {"table_A_2_2_keep", "gnarl_A_2_2", PageKind::Table, ""},
+      {"table_A_2_3", "gnarl_A_2_3", PageKind::Table, ""},
+      {"table_6_9", "one_neat_6_9", PageKind::Table, ""},
+      {"random_search_spv", "random_search_spv", PageKind::Table, ""},
+      {"dpnv_cosyne", "efficiency", PageKind::Script, "efficiency.py"},
+      {"neat_paper", "neat", PageKind::Summaries, ""},
+  };
+  return list;
+}
+
+// For test names and failure messages.
+void PrintTo(const Published& p, std::ostream* os) { *os << "data/" << p.data << ".json -> " << p.page << ".md"; }
+
+json loadData(const std::string& name) { return json::parse(readFile(kResults / "data" / (name + ".json"))); }
+
+// The recorded runs of a row of a result file.
+std::vector<tasks::RunResult> recordedRuns(const json& row) {
+  std::vector<tasks::RunResult> runs;
+  for (const json& j : row.at("runs")) {
+    tasks::RunResult r;
+    r.run = runs.size();
+    r.seed = j.at("seed").get<std::uint64_t>();
+    r.solved = j.at("solved").get<bool>();
+    r.evaluations = j.at("evaluations").get<std::uint64_t>();
+    r.generations = j.at("generations").get<std::size_t>();
+    r.bestFitness = j.at("best_fitness").get<double>();
+    if (!j.at("generalization").is_null()) r.generalization = j.at("generalization").get<int>();
+    runs.push_back(r);
+  }
+  return runs;
+}
+
+// The experiment file a result file names, read and prepared by this build.
+struct Prepared {
+  tasks::Experiment experiment;
+  std::vector<tasks::Benchmark> rows;
+};
+Prepared prepareFor(const json& data) {
+  Prepared p;
+  p.experiment = tasks::readExperiment((kSource / data.at("file").get<std::string>()).string());
+  p.rows = tasks::prepareRows(p.experiment);
+  return p;
+}
+
+// The lines of `text` that are table lines ("| ...").
+std::vector<std::string> tableLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("|", 0) == 0) lines.push_back(line);
+  return lines;
+}
+
+// True when `block` occurs in `lines` as consecutive lines.
+bool containsBlock(const std::vector<std::string>& lines, const std::vector<std::string>& block) {
+  return std::search(lines.begin(), lines.end(), block.begin(), block.end()) != lines.end();
+}
+
+std::string withThousands(long long v) {
+  std::string digits = std::to_string(v), out;
+  for (std::size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
+    out += digits[i];
+  }
+  return out;
+}
+
+class Results : public testing::TestWithParam<Published> {};
+
+TEST_P(Results, RecordedSettingIsTheExperimentFiles) {
+  const json data = loadData(GetParam().data);
+  const Prepared p = prepareFor(data);
+  ASSERT_EQ(p.rows.size(), data.at("rows").size()) << data.at("file") << " has another number of rows";
+  for (std::size_t r = 0; r < p.rows.size(); ++r) {
+    const json now = p.rows[r].settingJson(), &recorded = data["rows"][r].at("setting");
+    // The number of runs may be set on the command line (--runs); the runs
+    // recorded are what count.
+    EXPECT_EQ(recorded.at("runs").get<std::size_t>(), data["rows"][r].at("runs").size()) << "row " << r;
+    // Every key and parameter recorded must have its recorded value; keys and
+    // parameters added since (absent from older files) must keep the old
+    // behaviour by default, which the re-runs below check.
+    const std::string where = data.at("file").get<std::string>() + " row " + std::to_string(r) + ": ";
+    for (const auto& [key, value] : recorded.items()) {
+      if (key == "runs" || key == "params") continue;
+      EXPECT_TRUE(now.contains(key)) << where << "setting key " << key << " is gone";
+      if (now.contains(key)) EXPECT_EQ(now[key], value) << where << "setting key " << key;
+    }
+    for (const auto& [name, value] : recorded.at("params").items()) {
+      EXPECT_TRUE(now["params"].contains(name)) << where << "parameter " << name << " is gone";
+      if (now["params"].contains(name))
+        EXPECT_EQ(now["params"][name], value) << where << "parameter " << name << " (recorded " << value
+                                              << "; name it in the experiment file if the default changed)";
+    }
+    for (std::size_t i = 0; i < data["rows"][r]["runs"].size(); ++i)
+      ASSERT_EQ(data["rows"][r]["runs"][i].at("seed").get<std::uint64_t>(),
+                annevo::deriveSeed(p.rows[r].setting.seed, {i}))
+          << "row " << r << " run " << i;
+  }
+}
+
+TEST_P(Results, PageShowsTheRecordedRuns) {
+  const Published& pub = GetParam();
+  const json data = loadData(pub.data);
+  const std::vector<std::string> page = tableLines(readFile(kResults / (pub.page + ".md")));
+  ASSERT_FALSE(page.empty()) << pub.page << ".md has no table";
+  if (pub.kind == PageKind::Table) {
+    const Prepared p = prepareFor(data);
+    std::vector<std::vector<std::string>> table;
+    for (std::size_t r = 0; r < p.rows.size(); ++r)
+      table.push_back(tasks::rowResult(p.experiment, p.rows[r], r, recordedRuns(data["rows"][r]), std::nullopt).cells);
+    const std::vector<std::string> expected = tableLines(tasks::experimentMarkdown(p.experiment, table, ""));
+    EXPECT_TRUE(containsBlock(page, expected))
+        << pub.page << ".md does not show the table of data/" << pub.data << ".json; expected:\n"
+        << tasks::experimentMarkdown(p.experiment, table, "");
+  } else if (pub.kind == PageKind::Script) {
+    const std::string command = "python3 '" + (kResults / pub.script).string() + "' '" +
+                                (kResults / "data" / (pub.data + ".json")).string() + "'";
+    std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
+    ASSERT_TRUE(pipe) << command;
+    std::string out;
+    char buffer[4096];
+    for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe.get())) > 0;) out.append(buffer, n);
+    const std::vector<std::string> expected = tableLines(out);
+    ASSERT_FALSE(expected.empty()) << command << " printed no table";
+    EXPECT_TRUE(containsBlock(page, expected)) << pub.page << ".md does not show what " << command << " prints:\n"
+                                               << out;
+  } else {
+    for (const json& row : data.at("rows")) {
+      const json& s = row.at("summary");
+      const std::string solved = " " + std::to_string(s.at("solved").get<int>()) + " |";
+      const std::string mean = withThousands(std::llround(s.at("mean").get<double>()));
+      const bool shown = std::any_of(page.begin(), page.end(), [&](const std::string& line) {
+        return line.find(solved) != std::string::npos && line.find(" " + mean) != std::string::npos;
+      });
+      EXPECT_TRUE(shown) << pub.page << ".md has no table line with solved " << s.at("solved") << " and mean " << mean
+                         << " (data/" << pub.data << ".json, row " << row.at("columns").dump() << ")";
+    }
+  }
+}
+
+// The runs re-run per result file: the two that needed the fewest evaluations
+// among the first 8 runs of every row (the earlier row and run on ties).
+constexpr std::size_t kRerunsPerFile = 2, kFirstRuns = 8;
+
+TEST_P(Results, CheapRecordedRunsRerunIdentically) {
+  const json data = loadData(GetParam().data);
+  const Prepared p = prepareFor(data);
+  ASSERT_EQ(p.rows.size(), data.at("rows").size());
+  struct Candidate {
+    std::uint64_t evaluations;
+    std::size_t row, run;
+  };
+  std::vector<Candidate> candidates;
+  std::vector<std::vector<tasks::RunResult>> recorded;
+  for (std::size_t r = 0; r < p.rows.size(); ++r) {
+    recorded.push_back(recordedRuns(data["rows"][r]));
+    for (std::size_t i = 0; i < std::min(kFirstRuns, recorded[r].size()); ++i)
+      candidates.push_back({recorded[r][i].evaluations, r, i});
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.evaluations < b.evaluations; });
+  candidates.resize(std::min(kRerunsPerFile, candidates.size()));
+  ASSERT_FALSE(candidates.empty()) << GetParam().data << ".json has no runs";
+  for (const Candidate& c : candidates) {
+    const tasks::Benchmark& b = p.rows[c.row];
+    const tasks::RunResult& was = recorded[c.row][c.run];
+    const tasks::RunResult now = tasks::runOnce(*b.task, b.algorithm, was.seed, b.setting.maxEvaluations, 1,
+                                                b.setting.taskOptions.fitness == "gruau");
+    const std::string where = GetParam().data + ".json row " + std::to_string(c.row) + " run " + std::to_string(c.run);
+    EXPECT_EQ(now.solved, was.solved) << where;
+    EXPECT_EQ(now.evaluations, was.evaluations) << where;
+    EXPECT_EQ(now.generations, was.generations) << where;
+    EXPECT_EQ(now.bestFitness, was.bestFitness) << where;
+    EXPECT_EQ(now.generalization, was.generalization) << where;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Pages, Results, testing::ValuesIn(published()),
+                         [](const testing::TestParamInfo<Published>& info) { return info.param.data; });
+
+TEST(ResultFiles, AllResultFilesAreChecked) {
+  for (const auto& entry : fs::directory_iterator(kResults / "data")) {
+    const std::string name = entry.path().stem().string();
+    EXPECT_TRUE(std::any_of(published().begin(), published().end(), [&](const Published& p) { return p.data == name; }))
+        << "data/" << entry.path().filename().string() << " is not checked: add it to published()";
+  }
+  for (const Published& p : published()) EXPECT_TRUE(fs::exists(kResults / (p.page + ".md"))) << p.page;
+}
+
+}  // namespace
