@@ -53,11 +53,13 @@ for t in "${targets[@]}"; do
   corpus=$build/corpus/$t
   [ $fresh -eq 0 ] || rm -rf "$corpus"
   mkdir -p "$corpus" "$build/artifacts"
+  dict=()
+  [ ! -f "$root/tests/fuzz/$t.dict" ] || dict=(-dict="$root/tests/fuzz/$t.dict")
   echo "fuzz.sh: fuzz_$t ${limit[*]} (seed corpus tests/fuzz/corpus/$t)"
   # -seed=1: a short run explores the same inputs every time; a hang is an
   # input that takes more than 10 s.
   if ! ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1} UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1} \
-      "$exe" -seed=1 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 "${limit[@]}" \
+      "$exe" -seed=1 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 "${limit[@]}" "${dict[@]}" \
       -artifact_prefix="$build/artifacts/$t-" "${extra[@]}" "$corpus" "$root/tests/fuzz/corpus/$t" 2>"$build/fuzz_$t.log"; then
     tail -n 60 "$build/fuzz_$t.log" >&2
     echo "fuzz.sh: fuzz_$t found a problem: the input is in $build/artifacts/ (full log $build/fuzz_$t.log)" >&2
