@@ -112,6 +112,7 @@ class RobotController : public sim::ControllerComponentBase, public FoodListener
   std::optional<ann::RTNN> bestNet_;
   double bestFitness_ = -std::numeric_limits<double>::infinity();
   bool bestSaved_ = true;
+  bool pngWarned_ = false;  // a best.png could not be drawn (said once)
   std::vector<double> reevalScores_;
 
   std::ofstream evalLog_, genLog_;

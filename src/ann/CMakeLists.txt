@@ -11,7 +11,7 @@ pkg_check_modules(CGRAPH REQUIRED IMPORTED_TARGET libcgraph)
 target_link_libraries(rtnn_base PUBLIC annevo_core PkgConfig::CGRAPH)
 
 add_library(rtnn_render OBJECT nn_render.cpp)
-target_link_libraries(rtnn_render PUBLIC PkgConfig::GVC)
+target_link_libraries(rtnn_render PUBLIC PkgConfig::GVC annevo_core)
 
 add_library(rtnn INTERFACE)
 target_sources(rtnn INTERFACE $<TARGET_OBJECTS:rtnn_render>)

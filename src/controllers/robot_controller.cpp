@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <numeric>
 
@@ -322,8 +323,21 @@ void RobotController::saveBest() {
   // Atomic writes (temporary file, then rename) by NNOutput.
   const ann::NeuronNames names = driver_->config().neuronNames();
   ann::NNOutput::outputToFile(*bestNet_, config_.output + "/best.dot", "dot", false, names);
-  if (config_.savePng) ann::NNOutput::outputToFile(*bestNet_, config_.output + "/best.png", "png", false, names);
   bestSaved_ = true;
+  if (!config_.savePng) return;
+  // The picture is an extra: a network too large or too dense to lay out
+  // (docs/dot-format.md, "Pictures") costs its picture, never the run.
+  const std::string png = config_.output + "/best.png";
+  try {
+    ann::NNOutput::outputToFile(*bestNet_, png, "png", false, names);
+  } catch (const annevo::UserError& e) {
+    std::error_code ec;
+    fs::remove(png, ec);  // an older picture would not show best.dot
+    if (!pngWarned_)
+      std::fprintf(stderr, "controller '%s': best.png not drawn (%s); best.dot is written\n", name().c_str(),
+                   e.message().c_str());
+    pngWarned_ = true;
+  }
 }
 
 void AnnDriverController::initialize() {

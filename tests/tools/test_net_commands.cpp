@@ -2,18 +2,20 @@
 // its exit code, stdout and stderr (docs/dot-format.md; DESIGN.md "Bad input":
 // clear message, exit code 2, no half-written output file).
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 #include <vector>
 
 #include "../shell_quote.h"
 #include "ann/nn_io.h"
+#include "annevo/error.h"
 
 namespace fs = std::filesystem;
 
@@ -205,4 +207,67 @@ TEST_F(NetCommands, EveryCommandHasHelp) {
   const Result net = run({"net", "--help"});
   EXPECT_EQ(net.exitCode, 0);
   for (const char* cmd : {"info", "step", "prune", "render"}) EXPECT_NE(net.out.find(cmd), std::string::npos) << cmd;
+}
+
+namespace {
+
+// A chain input -> h2 -> h3 -> ... -> output of `neurons` neurons, or (dense)
+// every hidden neuron linked to every other: Graphviz's dot layout segfaults
+// on the first from about 2·10^4 neurons and takes minutes on the second.
+std::string bigNet(int neurons, bool dense) {
+  std::ostringstream dot;
+  dot << "digraph {\n  annevo_format=1; incount=1; outcount=1;\n  0 [type=input]; 1 [type=output, activation=tanh];\n";
+  for (int i = 2; i < neurons; ++i) dot << "  " << i << " [type=hidden, activation=tanh];\n";
+  int order = 0;
+  auto link = [&](int a, int b) { dot << "  " << a << " -> " << b << " [order=" << order++ << ", w=0.5];\n"; };
+  if (dense) {
+    link(0, 2);
+    for (int a = 2; a < neurons; ++a)
+      for (int b = 2; b < neurons; ++b)
+        if (a != b) link(a, b);
+    link(neurons - 1, 1);
+  } else {
+    for (int i = 2, prev = 0; i <= neurons; prev = i, ++i) link(prev, i == neurons ? 1 : i);
+  }
+  dot << "}\n";
+  return dot.str();
+}
+
+}  // namespace
+
+TEST_F(NetCommands, RenderRefusesAHugeChainQuicklyAndSaysWhy) {
+  const std::string net = write("chain.dot", bigNet(50000, false));
+  const auto start = std::chrono::steady_clock::now();
+  const Result r = run({"net", "render", net, "-o", (dir_ / "chain.png").string()});
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(60));
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  EXPECT_NE(r.err.find("too large to draw (50000 neurons, 49999 links)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("at most 5000 neurons and 20000 links"), std::string::npos) << r.err;
+  EXPECT_EQ(files(), std::vector<std::string>{"chain.dot"}) << "no picture, no temporary file";
+}
+
+TEST_F(NetCommands, RenderOfADenseNetIsStoppedByTheLayoutLimitsNotByACrash) {
+  // 28 hidden neurons, every pair linked: under the caps, but the layout alone
+  // would take over a minute; the layout process is stopped at its limits.
+  const std::string net = write("dense.dot", bigNet(30, true));
+  const auto start = std::chrono::steady_clock::now();
+  const Result r = run({"net", "render", net, "-o", (dir_ / "dense.svg").string()});
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(50));
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  EXPECT_NE(r.err.find("Graphviz's dot layout of this network (30 neurons, 758 links)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("was stopped"), std::string::npos) << r.err;
+  EXPECT_EQ(files(), std::vector<std::string>{"dense.dot"});
+  // The same process goes on drawing a small network.
+  const Result ok = run({"net", "render", kXor, "-o", (dir_ / "xor.png").string()});
+  EXPECT_EQ(ok.exitCode, 0) << ok.err;
+  EXPECT_EQ(slurp(dir_ / "xor.png").substr(1, 3), "PNG");
+}
+
+TEST(NetRender, AnOversizedNetIsAUserErrorAndTheCallerGoesOn) {
+  // In-process: a chain over the cap is refused with an exception, then a
+  // small net is laid out (in the child process) and drawn as before.
+  const ann::RTNN huge = ann::NNInput::readFromString(bigNet(6000, false), "huge.dot");
+  EXPECT_THROW(ann::NNOutput::outputToBuffer(huge, "svg", true), annevo::UserError);
+  const std::string svg = ann::NNOutput::outputToBuffer(ann::NNInput::readFromString(kScaleNet, "s.dot"), "svg", true);
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
 }
