@@ -21,6 +21,12 @@ annevo_test_folder(tools rtnn)
 annevo_test_folder(export rtnn)
 # docs/results regenerates: settings, pages and cheap re-runs (label results).
 annevo_test_folder(results tasks rtnn)
+if(TARGET swarmsim)
+  # docs/results/simulation.md: a prefix of its recorded seeds (random networks).
+  add_test(NAME results_simulation_prefix
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/results/simulation_prefix.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(results_simulation_prefix PROPERTIES LABELS results TIMEOUT 300)
+endif()
 add_subdirectory(report)
 # annevo over MPI ranks (ctest -L mpi): runs the built annevo under mpirun.
 if(ANNEVO_HAVE_MPI AND MPIEXEC_EXECUTABLE)

@@ -7,6 +7,7 @@
 //    changed file shows here;
 //  - PageTable: the page's table is what the recorded runs print (the
 //    `--markdown` table, or the figures a page script prints);
+//  - Index: docs/results/README.md gives the file's solved runs;
 //  - Rerun: a few cheap recorded runs (among the first runs of the first and
 //    the last row), re-run with the recorded seed and cap, give exactly the
 //    recorded result (a run depends only on its setting and seed).
@@ -23,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "annevo/number_text.h"
 #include "annevo/rng.h"
 #include "tasks/experiment.h"
 #include "tasks/runner.h"
@@ -245,8 +247,54 @@ TEST_P(Results, CheapRecordedRunsRerunIdentically) {
   }
 }
 
+// docs/results/README.md's index gives every file's solved runs over all rows.
+TEST_P(Results, IndexShowsTheSolvedTotal) {
+  const json data = loadData(GetParam().data);
+  long long solved = 0, runs = 0;
+  for (const json& row : data.at("rows")) {
+    solved += row.at("summary").at("solved").get<long long>();
+    runs += row.at("summary").at("runs").get<long long>();
+  }
+  const std::string total = " " + withThousands(solved) + "/" + withThousands(runs) + " |";
+  const std::string file = "`" + GetParam().data + ".json`";
+  const std::vector<std::string> index = tableLines(readFile(kResults / "README.md"));
+  const auto line =
+      std::find_if(index.begin(), index.end(), [&](const std::string& l) { return l.find(file) != std::string::npos; });
+  ASSERT_NE(line, index.end()) << "docs/results/README.md has no table line for " << file;
+  EXPECT_NE(line->find(total), std::string::npos) << *line << "\nexpected solved" << total;
+}
+
 INSTANTIATE_TEST_SUITE_P(Pages, Results, testing::ValuesIn(published()),
                          [](const testing::TestParamInfo<Published>& info) { return info.param.data; });
+
+// eant_table_6_5.md prints the medians of table A.1.3's runs: the rows of
+// experiments/table_6_5.json must be A.1.3's settings, row for row, and the
+// page's lines what A.1.3's runs give against 6.5's references.
+TEST(ResultFiles, Table65IsTableA13sMedians) {
+  const json data = loadData("table_A_1_3");
+  const tasks::Experiment e65 = tasks::readExperiment((kSource / "experiments/table_6_5.json").string());
+  const std::vector<tasks::Benchmark> rows = tasks::prepareRows(e65);
+  const Prepared a13 = prepareFor(data);  // its settings are the recorded ones (RecordedSetting...)
+  ASSERT_EQ(rows.size(), a13.rows.size());
+  const std::vector<std::string> page = tableLines(readFile(kResults / "eant_table_6_5.md"));
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    json now = rows[r].settingJson(), was = a13.rows[r].settingJson();
+    now.erase("runs");
+    was.erase("runs");
+    EXPECT_EQ(now, was) << "table_6_5.json row " << r << " is not table_A_1_3.json's row " << r;
+    const std::vector<tasks::RunResult> runs = recordedRuns(data["rows"][r]);
+    const tasks::Summary sum = tasks::summarize(runs);
+    const std::optional<double> ref = tasks::referenceValue(e65.rows[r].reference, "median");
+    ASSERT_TRUE(sum.medianEvaluations && ref) << "row " << r;
+    std::string line = "|";
+    for (const std::string& c : e65.columns) line += " " + tasks::columnValue(rows[r], c) + " |";
+    char ratio[32];
+    std::snprintf(ratio, sizeof ratio, "%.1f", *sum.medianEvaluations / *ref);
+    line += " " + std::to_string(sum.solved) + "/" + std::to_string(sum.runs) + " | " +
+            annevo::numberText(*sum.medianEvaluations, 6) + " | " + annevo::numberText(*ref, 6) + " | " + ratio + " |";
+    EXPECT_NE(std::find(page.begin(), page.end(), line), page.end()) << "eant_table_6_5.md has no line " << line;
+  }
+}
 
 TEST(ResultFiles, AllResultFilesAreChecked) {
   for (const auto& entry : fs::directory_iterator(kResults / "data")) {
