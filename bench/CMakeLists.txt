@@ -35,3 +35,15 @@ if(TARGET bench_c_export)
   target_sources(bench_c_export PRIVATE ${export_sources})
   target_include_directories(bench_c_export PRIVATE ${export_dir} ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
+
+# bench_mpi_dispatch (not a Google Benchmark program): run it under mpirun
+# (docs/cluster.md). Its smoke test runs 2 ranks briefly (ctest -L mpi).
+if(ANNEVO_HAVE_MPI AND MPIEXEC_EXECUTABLE)
+  add_executable(bench_mpi_dispatch mpi/bench_mpi_dispatch.cpp)
+  target_link_libraries(bench_mpi_dispatch PRIVATE distributed)
+  add_test(NAME bench_smoke.bench_mpi_dispatch
+    COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np 2 $<TARGET_FILE:bench_mpi_dispatch> 200)
+  set_tests_properties(bench_smoke.bench_mpi_dispatch PROPERTIES LABELS "mpi;bench" TIMEOUT 120
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+    PASS_REGULAR_EXPRESSION "us per run dispatched")
+endif()
