@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <string>
@@ -18,19 +19,35 @@
 
 namespace sim {
 
+// One packet a range-and-bearing device received this tick (docs/robots.md):
+// what a robot within the sender's range, in line of sight, broadcast on the
+// tick before, with where it came from as the receiver measured it.
+struct RabPacket {
+  std::string sender;              // the sending robot's name
+  double range = 0.0;              // m, device to device, with the configured noise
+  double bearing = 0.0;            // rad, of the sender in the receiver's frame: 0 ahead, positive to the left
+  std::vector<std::uint8_t> data;  // the sender's payload (its device's bytes per tick)
+};
+
 // One sensor group of a robot (a ring of infrared sensors, a linear camera, the
 // ground sensors). Readings are those of the latest completed tick.
 class Sensor {
  public:
   virtual ~Sensor() = default;
   virtual const std::string& name() const = 0;  // unique on its robot, e.g. "ir"
-  virtual const std::string& kind() const = 0;  // "infrared" | "camera" | "ground"
+  virtual const std::string& kind() const = 0;  // "infrared" | "camera" | "ground" | "range-and-bearing"
   // infrared: one raw reading per sensor (0..4095, larger = nearer);
   // ground: one brightness per sensor (0 = black .. 1 = white);
+  // range-and-bearing: per sector around the robot (sector 0 ahead, then
+  // counter-clockwise), 1 - range / maximum range of the nearest sender heard
+  // in it (0 = none);
   // camera: r, g, b of every pixel, pixel 0 leftmost (3 values a pixel).
   virtual const std::vector<double>& values() const = 0;
   // camera: the pixels, leftmost first; other sensors: empty.
   virtual std::span<const Color> pixels() const { return {}; }
+  // range-and-bearing: the packets received this tick, in the order of the
+  // senders in the scenario; other sensors: empty.
+  virtual std::span<const RabPacket> packets() const { return {}; }
   // The range of every value (infrared [0, 4095], ground and camera [0, 1]).
   virtual ValueRange range() const = 0;
   // When the latest values were measured, in seconds on the robot's clock
@@ -80,6 +97,14 @@ class Robot {
   virtual double maxWheelSpeed() const = 0;    // rad/s
   virtual double wheelRadius() const = 0;      // m
   virtual double axleLength() const = 0;       // m, distance between the wheels
+
+  // Range-and-bearing: the payload the robot's device broadcasts on every
+  // tick from the next one on, until set again (as the e-puck's board and
+  // ARGoS's actuator do). At most rabPayloadBytes() bytes; shorter data is
+  // padded with zeros. Returns false, and sends nothing, when the robot has no
+  // such device or the data is too long.
+  virtual std::size_t rabPayloadBytes() const { return 0; }
+  virtual bool setRabData(std::span<const std::uint8_t> /*data*/) { return false; }
 
   // Docking connectors (the cubic robot has 4: 0 front, 1 left, 2 back,
   // 3 right). connect(i) attaches connector i to another robot's free

@@ -267,7 +267,7 @@ class Parser {
         else
           sensor.settings[n] = at->Value();
       }
-      if (sensor.type.empty()) throw error(c, "<Sensor>: missing attribute type; expected infrared, camera or ground");
+      if (sensor.type.empty()) throw error(c, "<Sensor>: missing attribute type; expected infrared, camera, ground or range-and-bearing");
       if (sensor.name.empty()) sensor.name = sensor.type;
       r.sensors.push_back(sensor);
     }

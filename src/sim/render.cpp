@@ -97,7 +97,9 @@ struct Renderer::Impl {
       rayVertices->clear();
       rayColors->clear();
       for (const auto& ray : r) {
-        const osg::Vec4 c = ray.hit ? osg::Vec4(1, 0.1, 0.1, 1) : osg::Vec4(1, 0.9, 0.2, 1);
+        const osg::Vec4 c = ray.link  ? osg::Vec4(0.1, 0.8, 1, 1)
+                            : ray.hit ? osg::Vec4(1, 0.1, 0.1, 1)
+                                      : osg::Vec4(1, 0.9, 0.2, 1);
         rayVertices->push_back(osg::Vec3(ray.from.x, ray.from.y, ray.from.z));
         rayVertices->push_back(osg::Vec3(ray.to.x, ray.to.y, ray.to.z));
         rayColors->push_back(c);

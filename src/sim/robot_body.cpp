@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "annevo/error.h"
+#include "range_and_bearing.h"
 
 namespace sim::detail {
 
@@ -143,6 +144,10 @@ RobotBody::RobotBody(PhysicsWorld& world, const RobotModel& model, const RobotSp
                                     "'; expected unique names (attribute name)",
                                 file, ss.line);
     sensors_.push_back(makeSensor(ss, model_, file));
+    if (sensors_.back()->kind() == RangeAndBearing::kKind && rab_)
+      throw annevo::UserError("robot '" + name_ + "': a second range-and-bearing device; expected at most one", file,
+                              ss.line);
+    if (sensors_.back()->kind() == RangeAndBearing::kKind) rab_ = static_cast<RangeAndBearing*>(sensors_.back().get());
   }
   setPose(start_);
 }
@@ -202,6 +207,10 @@ void RobotBody::toWorld(const Vec3& local, dVector3 out) const {
 void RobotBody::dirToWorld(const Vec3& local, dVector3 out) const {
   dBodyVectorToWorld(chassis_, local.x, local.y, local.z, out);
 }
+
+std::size_t RobotBody::rabPayloadBytes() const { return rab_ ? rab_->payloadBytes() : 0; }
+
+bool RobotBody::setRabData(std::span<const std::uint8_t> data) { return rab_ && rab_->setData(data); }
 
 void RobotBody::updateSensors(annevo::Rng& rng, std::uint64_t tick, double time) {
   clock_ = time;

@@ -50,6 +50,8 @@ struct RobotModel {
 const RobotModel* robotModel(const std::string& type);
 
 // A sensor group (sim::Sensor) that updates itself from the world.
+class RangeAndBearing;
+
 class SensorImpl : public Sensor {
  public:
   SensorImpl(std::string name, std::string kind) : name_(std::move(name)), kind_(std::move(kind)) {}
@@ -94,6 +96,8 @@ class RobotBody : public Robot {
   bool connect(std::size_t index) override;
   void disconnect(std::size_t index) override;
   std::string connectedTo(std::size_t index) const override;
+  std::size_t rabPayloadBytes() const override;
+  bool setRabData(std::span<const std::uint8_t> data) override;
 
   // Host side.
   void setPeers(const std::vector<std::unique_ptr<RobotBody>>* peers) { peers_ = peers; }
@@ -131,6 +135,7 @@ class RobotBody : public Robot {
   double targetLeft_ = 0.0, targetRight_ = 0.0;
   double clock_ = 0.0;
   std::vector<std::unique_ptr<SensorImpl>> sensors_;
+  RangeAndBearing* rab_ = nullptr;  // the range-and-bearing device among sensors_, if any
   std::vector<Link> links_;
   const std::vector<std::unique_ptr<RobotBody>>* peers_ = nullptr;
 };

@@ -56,6 +56,11 @@ RosBridge::RosBridge(GameManager& gm, const std::vector<std::string>& robots, do
                                       " sensors; on ROS a robot has one of each (docs/real-robot.md)",
                                   file);
       kinds.push_back(s.kind());
+      if (s.kind() != "infrared" && s.kind() != "camera" && s.kind() != "ground")
+        throw annevo::UserError("--ros: robot '" + name + "' has a " + s.kind() +
+                                    " sensor; over ROS a robot has infrared, camera and ground sensors only "
+                                    "(docs/real-robot.md)",
+                                file);
       std::vector<ros::Publisher> pubs;
       if (s.kind() == "infrared") {
         for (std::size_t j = 0; j < s.values().size(); ++j)

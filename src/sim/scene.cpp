@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "annevo/error.h"
+#include "range_and_bearing.h"
 
 namespace sim::detail {
 
@@ -79,6 +80,7 @@ void Scene::advance(double dt, std::uint64_t newTick) {
   world_->step(dt);
   world_->buildRayIndex();  // nothing moves until the sensors have read
   for (auto& r : bodies_) r->updateSensors(noise_, newTick, static_cast<double>(newTick) * timeStep_);
+  RangeAndBearing::exchange(*world_, bodies_, noise_);
   world_->dropRayIndex();
 }
 

@@ -19,6 +19,16 @@ class ScriptedController : public ControllerComponentBase {
     dockAfter_ = p.getDouble("dockAfter");
     left_ = p.getDouble("left");
     right_ = p.getDouble("right");
+    if (p.wasGiven("broadcast")) {
+      const std::string text = p.getString("broadcast");
+      const std::vector<std::uint8_t> bytes(text.begin(), text.end());
+      if (robot().rabPayloadBytes() == 0)
+        throw paramError("broadcast", "a robot with a range-and-bearing device (<Sensor type=\"range-and-bearing\">)",
+                         text);
+      if (!robot().setRabData(bytes))
+        throw paramError("broadcast",
+                         "at most " + std::to_string(robot().rabPayloadBytes()) + " bytes (the device's bytes)", text);
+    }
     if (!p.wasGiven("sequence")) return;
     const std::string text = p.getString("sequence");
     const std::string expected = "a sequence \"t:left,right; t:left,right; ...\" of finite numbers, times ascending";
@@ -75,6 +85,7 @@ const std::vector<annevo::ParamSpec>& scriptedControllerSpecs() {
       ParamSpec::real("right", 0.0, -kSpeed, kSpeed, "right wheel speed, rad/s"),
       ParamSpec::text("sequence", "", "timed speeds \"t:left,right; t:left,right; ...\", times ascending"),
       ParamSpec::real("dockAfter", -1.0, -1.0, 1e9, "from this time on, try every free connector (-1 = never)"),
+      ParamSpec::text("broadcast", "", "text the robot's range-and-bearing device broadcasts from the first tick on"),
   };
   return table;
 }

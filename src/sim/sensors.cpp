@@ -15,6 +15,7 @@
 
 #include "annevo/error.h"
 #include "annevo/params.h"
+#include "range_and_bearing.h"
 #include "robot_body.h"
 
 namespace sim::detail {
@@ -232,8 +233,10 @@ std::unique_ptr<SensorImpl> makeSensor(const SensorSpec& spec, const RobotModel&
   if (spec.type == "infrared") return std::make_unique<InfraredRing>(spec, model, file);
   if (spec.type == "camera") return std::make_unique<LinearCamera>(spec, model, file);
   if (spec.type == "ground") return std::make_unique<GroundSensors>(spec, model, file);
-  throw annevo::UserError("<Sensor>: unknown type '" + spec.type + "'; expected infrared, camera or ground", file,
-                          spec.line);
+  if (spec.type == RangeAndBearing::kKind) return std::make_unique<RangeAndBearing>(spec, model, file);
+  throw annevo::UserError("<Sensor>: unknown type '" + spec.type +
+                              "'; expected infrared, camera, ground or range-and-bearing",
+                          file, spec.line);
 }
 
 }  // namespace sim::detail

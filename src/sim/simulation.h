@@ -52,6 +52,7 @@ struct DrawItem {
 struct SensorRay {
   Vec3 from, to;
   bool hit = false;
+  bool link = false;  // a range-and-bearing packet, sender to receiver
 };
 
 class Simulation {

@@ -325,6 +325,7 @@ void PhysicsWorld::rayCallback(void* data, dGeomID a, dGeomID b) {
       self->rayBest_.hit = true;
       self->rayBest_.distance = c.depth;  // for rays, depth = distance from the origin
       self->rayBest_.color = t->color;
+      self->rayBest_.robot = t->robot;
     }
   }
 }
@@ -381,6 +382,7 @@ RayHit PhysicsWorld::castCandidateRay(const dVector3 origin, const dVector3 dir,
       best.hit = true;
       best.distance = contact.depth;
       best.color = tagOf(c.geom)->color;
+      best.robot = tagOf(c.geom)->robot;
     }
   }
   return best;
@@ -432,7 +434,7 @@ void PhysicsWorld::buildRayIndex() {
   // Counting pass, then the fill: within a cell, geoms in the space's order.
   x.always.clear();
   x.cellStart.assign(static_cast<std::size_t>(x.nx) * static_cast<std::size_t>(x.ny) + 1, 0);
-  int r[4];
+  int r[4] = {0, 0, 0, 0};
   for (int i = 0; i < n; ++i) {
     if (!cellRange(x.geoms[static_cast<std::size_t>(i)].aabb, r)) {
       x.always.push_back(i);
@@ -486,6 +488,7 @@ RayHit PhysicsWorld::castIndexedRay(const dVector3 origin, const dVector3 dir, d
       best.hit = true;
       best.distance = contact.depth;
       best.color = tagOf(c.geom)->color;
+      best.robot = x.robot[u];
       bestIndex = i;
     }
   };

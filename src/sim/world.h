@@ -53,6 +53,7 @@ struct RayHit {
   bool hit = false;
   double distance = 0.0;  // m from the ray origin
   Color color;
+  int robot = -1;  // serial number of the robot hit, -1 for none
 };
 
 class PhysicsWorld {
