@@ -243,6 +243,10 @@ class Parser {
     for (const auto& other : s_.robots)
       if (other.name == r.name)
         throw error(e, "<Robot>: robot name '" + r.name + "' already used on line " + std::to_string(other.line));
+    if (s_.robots.size() >= kMaxRobots)
+      throw error(e, "<Robot>: robot number " + std::to_string(s_.robots.size() + 1) + "; a scenario holds at most " +
+                         std::to_string(kMaxRobots) +
+                         " robots (1,000 e-pucks step at about 0.16x real time on one core; docs/scenario-format.md)");
     r.pose.x = a.getDouble("x");
     r.pose.y = a.getDouble("y");
     r.pose.yaw = a.getDouble("yaw") * M_PI / 180.0;

@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "annevo/error.h"
+#include "annevo/number_text.h"
 #include "range_and_bearing.h"
 
 namespace sim::detail {
@@ -16,6 +17,21 @@ void hashBytes(std::uint64_t& h, const void* data, std::size_t n) {
     h *= 0x100000001b3ULL;
   }
 }
+Footprint footprintOf(const RobotModel& m, const Pose& p) {
+  Footprint f;
+  f.x = p.x;
+  f.y = p.y;
+  f.yaw = p.yaw;
+  f.box = m.boxChassis;
+  f.radius = m.radius;
+  f.halfX = m.boxSize.x / 2;
+  f.halfY = m.boxSize.y / 2;
+  return f;
+}
+
+// Robots may touch (docking) but not overlap by more than this, m.
+constexpr double kPlacementTolerance = 0.001;
+
 }  // namespace
 
 void Scene::build(const WorldSpec& world, const MapSpec& map) {
@@ -38,6 +54,24 @@ RobotBody& Scene::addRobot(const RobotSpec& spec, const std::string& file, std::
   if (spec.name.empty()) throw annevo::UserError("a robot needs a name", file, spec.line);
   if (findRobot(spec.name))
     throw annevo::UserError("robot name '" + spec.name + "' is taken; expected a unique name", file, spec.line);
+  if (bodies_.size() >= kMaxRobots)
+    throw annevo::UserError("robot '" + spec.name + "': a world holds at most " + std::to_string(kMaxRobots) +
+                                " robots (docs/scenario-format.md, \"<Robot>\")",
+                            file, spec.line);
+  // Placement: not overlapping another robot, a wall or a solid map body.
+  const Footprint place = footprintOf(*model, spec.pose);
+  const std::string where =
+      "robot '" + spec.name + "' at (" + annevo::numberText(spec.pose.x) + ", " + annevo::numberText(spec.pose.y) + ")";
+  const char* expected = "; expected a free spot (robots may touch, not overlap)";
+  for (const auto& other : bodies_)
+    if (place.overlaps(footprintOf(other->model(), other->pose()), kPlacementTolerance))
+      throw annevo::UserError(where + " overlaps robot '" + other->name() + "' at (" +
+                                  annevo::numberText(other->pose().x) + ", " + annevo::numberText(other->pose().y) +
+                                  ")" + expected,
+                              file, spec.line);
+  if (const std::string occupant = world_->occupantOf(place, model->clearance + model->height, kPlacementTolerance);
+      !occupant.empty())
+    throw annevo::UserError(where + " overlaps " + occupant + expected, file, spec.line);
   ensureOdeThread();
   auto body = std::make_unique<RobotBody>(*world_, *model, spec, nextSerial_++, file);
   body->setPeers(&bodies_);

@@ -600,4 +600,79 @@ void PhysicsWorld::appendDrawItems(std::vector<DrawItem>& items) const {
   for (const auto& b : objects_) appendGeom(items, b.geom, b.spec.color);
 }
 
+// --- placement ---
+
+bool Footprint::contains(double px, double py) const {
+  const double dx = px - x, dy = py - y;
+  if (!box) return std::hypot(dx, dy) <= radius;
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
+  return std::abs(lx) <= halfX && std::abs(ly) <= halfY;
+}
+
+std::vector<std::array<double, 2>> Footprint::boundary(double inset) const {
+  std::vector<std::array<double, 2>> points;
+  constexpr double kStep = 0.002;  // m between samples
+  if (!box) {
+    const double r = std::max(radius - inset, 0.0);
+    const int n = std::max(16, static_cast<int>(std::ceil(2 * M_PI * r / kStep)));
+    for (int i = 0; i < n; ++i) {
+      const double a = 2 * M_PI * i / n;
+      points.push_back({x + r * std::cos(a), y + r * std::sin(a)});
+    }
+    return points;
+  }
+  const double hx = std::max(halfX - inset, 0.0), hy = std::max(halfY - inset, 0.0);
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  auto add = [&](double lx, double ly) { points.push_back({x + c * lx - s * ly, y + s * lx + c * ly}); };
+  const int nx = std::max(2, static_cast<int>(std::ceil(2 * hx / kStep))),
+            ny = std::max(2, static_cast<int>(std::ceil(2 * hy / kStep)));
+  for (int i = 0; i <= nx; ++i) {
+    add(-hx + 2 * hx * i / nx, -hy);
+    add(-hx + 2 * hx * i / nx, hy);
+  }
+  for (int i = 1; i < ny; ++i) {
+    add(-hx, -hy + 2 * hy * i / ny);
+    add(hx, -hy + 2 * hy * i / ny);
+  }
+  return points;
+}
+
+bool Footprint::overlaps(const Footprint& other, double tolerance) const {
+  if (!box && !other.box) return std::hypot(x - other.x, y - other.y) < radius + other.radius - tolerance;
+  for (const auto& p : boundary(tolerance / 2))
+    if (other.contains(p[0], p[1])) return true;
+  for (const auto& p : other.boundary(tolerance / 2))
+    if (contains(p[0], p[1])) return true;
+  return contains(other.x, other.y) || other.contains(x, y);
+}
+
+std::string PhysicsWorld::occupantOf(const Footprint& f, double top, double tolerance) const {
+  const auto points = f.boundary(tolerance);
+  auto hits = [&](dGeomID g) {
+    dReal aabb[6];
+    dGeomGetAABB(g, aabb);
+    if (aabb[4] >= top || aabb[5] <= 0) return false;  // above the robot (or below the floor)
+    if (footprintDistance(g, f.x, f.y) == 0) return true;
+    for (const auto& p : points)
+      if (footprintDistance(g, p[0], p[1]) == 0) return true;
+    const dReal* c = dGeomGetPosition(g);
+    return f.contains(c[0], c[1]);
+  };
+  for (dGeomID g : walls_)
+    if (hits(g)) return "a wall";
+  for (std::size_t i = 0; i < mapBodies_.size(); ++i) {
+    const Body& b = mapBodies_[i];
+    if (!b.spec.solid || !hits(b.geom)) continue;
+    const char* shape = b.spec.shape == ObjectSpec::Shape::Box        ? "Box"
+                        : b.spec.shape == ObjectSpec::Shape::Cylinder ? "Cylinder"
+                                                                      : "Sphere";
+    std::string what =
+        std::string("the <") + shape + (b.spec.name.empty() ? "" : " name=\"" + b.spec.name + "\"") + ">";
+    if (i < map_.objects.size()) what += " of line " + std::to_string(map_.objects[i].line);
+    return what;
+  }
+  return "";
+}
+
 }  // namespace sim::detail

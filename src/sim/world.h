@@ -8,9 +8,11 @@
 
 #include <ode/ode.h>
 
+#include <array>
 #include <cstdint>
 #include <deque>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "config.h"
@@ -54,6 +56,20 @@ struct RayHit {
   double distance = 0.0;  // m from the ray origin
   Color color;
   int robot = -1;  // serial number of the robot hit, -1 for none
+};
+
+// The floor footprint of a robot's chassis (placement checks): a disc, or a
+// rectangle turned by yaw.
+struct Footprint {
+  double x = 0, y = 0, yaw = 0;  // centre, m; heading, rad
+  bool box = false;
+  double radius = 0;            // disc, m
+  double halfX = 0, halfY = 0;  // rectangle, m
+  bool contains(double px, double py) const;
+  // Points along the outline moved `inset` inwards, about 2 mm apart.
+  std::vector<std::array<double, 2>> boundary(double inset) const;
+  // More than `tolerance` (m) of overlap with `other` (touching is allowed).
+  bool overlaps(const Footprint& other, double tolerance) const;
 };
 
 class PhysicsWorld {
@@ -114,6 +130,10 @@ class PhysicsWorld {
   // GameManager::floorIsFree: the disc of radius c at (x, y) against the
   // floor footprints of every wall and map body.
   bool floorIsFree(double x, double y, double clearance) const;
+  // What a robot standing on `f` (from the floor up to `top`, m) would be
+  // inside of, by more than `tolerance`: "a wall", "the <Box name=..> of
+  // line N", or "" when the spot is free (non-solid bodies do not count).
+  std::string occupantOf(const Footprint& f, double top, double tolerance) const;
 
   // The map's movable bodies back to their scenario poses.
   void resetMapBodies();

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "annevo/error.h"
 #include "config.h"
 #include "simulation.h"
 
@@ -29,6 +30,16 @@ inline sim::Scenario parse(const std::string& xml, const std::string& dir = ".",
 
 inline std::unique_ptr<sim::Simulation> make(const std::string& xml, std::uint64_t seed = 1) {
   return std::make_unique<sim::Simulation>(parse(xml), sim::RunOptions{"/tmp", seed});
+}
+
+// The UserError message of building `xml` (parse and world), "" when it is fine.
+inline std::string failure(const std::string& xml) {
+  try {
+    make(xml);
+  } catch (const annevo::UserError& e) {
+    return e.what();
+  }
+  return "";
 }
 
 // One e-puck in an empty walled arena, with a scripted controller.

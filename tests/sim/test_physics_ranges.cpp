@@ -20,14 +20,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string failure(const std::string& xml) {
-  try {
-    simtest::make(xml);
-  } catch (const annevo::UserError& e) {
-    return e.what();
-  }
-  return "";
-}
+using simtest::failure;
 
 std::string withBody(const std::string& body) {
   return "<Scenario>\n<Map width=\"1\" length=\"1\">\n" + body +
