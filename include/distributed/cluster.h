@@ -8,7 +8,7 @@
 //     without MPI, the cluster is this process alone (size 1) and nothing
 //     of MPI is touched: everything works as without it.
 //  2. Rank 0 (root) alone prints and writes outputs; the other ranks
-//     (workers) do what it sends them (distributed/runs.h).
+//     (workers) do what it sends them (distributed/dispatch.h).
 //  3. Messages are byte strings with a tag, sent to one rank; waiting for
 //     one polls with short sleeps (from 10 us up to 200 us), so a waiting
 //     rank leaves its core to the ranks that compute (MPI's blocking receive

@@ -10,8 +10,8 @@
 // threads. A run depends only on its job and seed, so the results are those
 // of one process with any thread count.
 //
-// Messages (tags below): kTask (job, run as two uint64), kResult (the run's
-// RunResult, encodeRun), kError (a run threw: its message), kStop.
+// Over distributed::dispatch: a task is (job, run) as two uint64, an answer
+// the run's RunResult (encodeRun).
 // Numbers go as their bytes: the ranks must share one byte order and double
 // format (every cluster of one CPU family does).
 #pragma once
@@ -24,8 +24,6 @@
 #include "tasks/runner.h"
 
 namespace distributed {
-
-inline constexpr int kTask = 1, kResult = 2, kError = 3, kStop = 4;
 
 // The threads a rank gives one run: --threads, where 0 (all cores) means 1
 // in an MPI job (MPI's usual layout: one rank per core).

@@ -2,12 +2,10 @@
 #include "distributed/runs.h"
 
 #include <cstring>
-#include <deque>
-#include <exception>
-#include <mutex>
 #include <stdexcept>
-#include <thread>
 #include <type_traits>
+
+#include "distributed/dispatch.h"
 
 namespace distributed {
 
@@ -146,152 +144,25 @@ tasks::RunResult decodeRun(const std::string& bytes) {
 
 RunDispatcher::RunDispatcher(Cluster& cluster) : cluster_(cluster) {}
 
-RunDispatcher::~RunDispatcher() {
-  for (int w = 1; w < cluster_.size(); ++w) cluster_.send(w, kStop, {});
-}
+RunDispatcher::~RunDispatcher() { stopWorkers(cluster_); }
 
 void RunDispatcher::execute(const std::vector<tasks::BenchmarkJob>& jobs, const std::vector<tasks::PendingRun>& pending,
                             unsigned threads, const std::function<void(std::uint64_t)>& evaluations,
                             const std::function<void(std::size_t, tasks::RunResult&&)>& finished) {
-  struct Done {
-    std::size_t k = 0;
-    std::optional<tasks::RunResult> result;
-    std::exception_ptr error;
-  };
-  std::mutex mutex;  // guards next, handOut, done, localRunning
-  std::size_t next = 0;
-  bool handOut = true;  // false after an error: no new runs
-  std::deque<Done> done;
-  bool localRunning = true;
-  auto take = [&]() -> std::optional<std::size_t> {
-    std::lock_guard lock(mutex);
-    if (!handOut || next >= pending.size()) return std::nullopt;
-    return next++;
-  };
-
-  std::exception_ptr firstError;
-  auto fail = [&](std::exception_ptr e) {
-    if (!firstError) firstError = e;
-    std::lock_guard lock(mutex);
-    handOut = false;
-  };
-  // The callbacks run on this thread; one that throws (an output that cannot
-  // be written) stops the hand-out like a failed run.
-  auto accept = [&](std::size_t k, tasks::RunResult&& result) {
-    try {
-      evaluations(result.evaluations);
-      finished(k, std::move(result));
-    } catch (...) {
-      fail(std::current_exception());
-    }
-  };
-
-  std::vector<std::optional<std::size_t>> busy(static_cast<std::size_t>(cluster_.size()));  // run k of each worker
-  std::size_t inFlight = 0;
-  auto handTo = [&](int w) {
-    if (const std::optional<std::size_t> k = take()) {
-      cluster_.send(w, kTask, encodeTask(pending[*k]));
-      busy[static_cast<std::size_t>(w)] = *k;
-      ++inFlight;
-    }
-  };
-  for (int w = 1; w < cluster_.size(); ++w) handTo(w);
-
-  std::thread local([&] {
-    for (std::optional<std::size_t> k = take(); k; k = take()) {
-      Done d{*k, std::nullopt, nullptr};
-      try {
-        d.result = tasks::runPending(jobs, pending[*k], threads);
-      } catch (...) {
-        d.error = std::current_exception();
-      }
-      std::lock_guard lock(mutex);
-      done.push_back(std::move(d));
-    }
-    std::lock_guard lock(mutex);
-    localRunning = false;
-  });
-
-  // Stops the run thread and waits for it, whatever ends the loop below.
-  struct Joiner {
-    std::thread& thread;
-    std::mutex& mutex;
-    bool& handOut;
-    ~Joiner() {
-      {
-        std::lock_guard lock(mutex);
-        handOut = false;
-      }
-      thread.join();
-    }
-  } joiner{local, mutex, handOut};
-
-  Backoff backoff;
-  for (;;) {
-    std::deque<Done> mine;
-    bool running = false;
-    {
-      std::lock_guard lock(mutex);
-      mine.swap(done);
-      running = localRunning;
-    }
-    bool worked = !mine.empty();
-    for (Done& d : mine) {
-      if (d.error)
-        fail(d.error);
-      else
-        accept(d.k, std::move(*d.result));
-    }
-    if (inFlight > 0) {
-      if (std::optional<Message> m = cluster_.poll()) {
-        worked = true;
-        const auto w = static_cast<std::size_t>(m->source);
-        if (w >= busy.size() || !busy[w])
-          throw std::logic_error("a message from rank " + std::to_string(w) + ", which has no run");
-        const std::size_t k = *busy[w];
-        busy[w].reset();
-        --inFlight;
-        if (m->tag == kResult) {
-          try {
-            tasks::RunResult result = decodeRun(m->bytes);
-            if (result.run != pending[k].run) throw std::logic_error("rank " + std::to_string(w) + " sent another run");
-            accept(k, std::move(result));
-          } catch (...) {
-            fail(std::current_exception());
-          }
-        } else {
-          fail(std::make_exception_ptr(std::runtime_error("rank " + std::to_string(w) + ", run " +
-                                                          std::to_string(pending[k].run) + " of job " +
-                                                          std::to_string(pending[k].job) + ": " + m->bytes)));
-        }
-        handTo(static_cast<int>(w));
-      }
-    }
-    if (!running && inFlight == 0) break;  // `mine` held the thread's last results
-    if (worked)
-      backoff.reset();
-    else
-      backoff.wait();
-  }
-  if (firstError) std::rethrow_exception(firstError);
+  dispatch(
+      cluster_, pending.size(), [&](std::size_t k) { return encodeTask(pending[k]); },
+      [&](const std::string& task) { return encodeRun(tasks::runPending(jobs, decodeTask(task, jobs), threads)); },
+      [&](std::size_t k, const std::string& answer) {
+        tasks::RunResult result = decodeRun(answer);
+        if (result.run != pending[k].run) throw std::logic_error("a rank sent another run than it was given");
+        evaluations(result.evaluations);
+        finished(k, std::move(result));
+      });
 }
 
 void serveRuns(Cluster& cluster, const std::vector<tasks::BenchmarkJob>& jobs, unsigned threads) {
-  for (;;) {
-    const Message m = cluster.receive();
-    if (m.tag == kStop) return;
-    if (m.tag != kTask) throw std::logic_error("unexpected message " + std::to_string(m.tag) + " from rank 0");
-    const tasks::PendingRun p = decodeTask(m.bytes, jobs);
-    std::string reply;
-    int tag = kResult;
-    try {
-      reply = encodeRun(tasks::runPending(jobs, p, threads));
-    } catch (const std::exception& e) {
-      tag = kError;
-      reply = e.what();
-    }
-    cluster.send(0, tag, reply);
-  }
+  serve(cluster,
+        [&](const std::string& task) { return encodeRun(tasks::runPending(jobs, decodeTask(task, jobs), threads)); });
 }
 
 }  // namespace distributed
