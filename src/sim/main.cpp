@@ -5,6 +5,10 @@
 //            [--trace FILE.csv] [--scene-every K] [--gui] [--screenshot FILE]
 //            [--screenshot-every K DIR] [--rays] [--quiet] [--ros [--ros-timeout S]]
 //            [--plugin-path DIR]... [--allow-plugin FILE]...
+//   swarmsim SCENARIO.xml --seeds 1-30 --output DIR [--workers N] [...]
+//
+// --seeds runs every seed into DIR/seed-K/, N at once, or over the ranks of
+// an MPI job under mpirun (seeds.h; docs/swarmsim.md, "Many seeds").
 //
 // Plugins load only from trusted folders or as allowed files (docs/plugin.md,
 // "Trust"); each loaded one is logged with its SHA-256. OUTPUT/manifest.json
@@ -38,9 +42,11 @@
 #include "annevo/error.h"
 #include "annevo/params.h"
 #include "cli.h"
+#include "distributed/cluster.h"
 #include "manifest.h"
 #include "plugin_loader.h"
 #include "scene_recorder.h"
+#include "seeds.h"
 #include "simulation.h"
 #ifdef SWARMSIM_HAVE_RENDER
 #include "render.h"
@@ -410,7 +416,21 @@ int main(int argc, char** argv) {
   bool list = false;
   app.add_flag("--list-controllers", list,
                "List the controller types of the scenario's plugins (or of libann.so) with their parameters");
-  return annevo::cli::runMain("swarmsim", app, argc, argv, [&] {
+  std::string seeds;
+  unsigned workers = 1;
+  CLI::Option* seedsOption =
+      app.add_option("--seeds", seeds, "Run every seed (e.g. 1-30 or 1,4,10-12) into OUTPUT/seed-K (needs --output)")
+          ->type_name("SEEDS");
+  for (const char* other :
+       {"--seed", "--trace", "--gui", "--screenshot", "--screenshot-every", "--ros", "--list-controllers"})
+    seedsOption->excludes(app.get_option(other));
+  app.add_option("--workers", workers, "With --seeds: seeds run at once on this machine (default 1)")
+      ->check(CLI::Range(1u, 256u))
+      ->needs(seedsOption);
+  // Under mpirun, --seeds spreads the seeds over the ranks; anything else runs on rank 0 only.
+  distributed::Cluster& cluster = distributed::Cluster::join(argc, argv);
+  return cluster.leave(annevo::cli::runMain("swarmsim", app, argc, argv, [&] {
+    if (!cluster.root() && seeds.empty()) return 0;
     checkPluginFlags(o.pluginTrust);
     o.argc = argc;
     o.argv = argv;
@@ -421,6 +441,10 @@ int main(int argc, char** argv) {
     if (n.wasGiven("steps")) o.steps = n.getInt("steps");
     if (n.wasGiven("seed")) o.seed = n.getSeed("seed");
     if (n.wasGiven("scene_every")) o.sceneEvery = static_cast<std::uint64_t>(n.getInt("scene_every"));
+    if (!seeds.empty()) {
+      if (o.output.empty()) throw annevo::UserError("--seeds needs --output DIR (every seed runs into DIR/seed-K)");
+      return sim::runSeeds(argc, argv, seeds, o.output, workers);
+    }
     return run(o);
-  });
+  }));
 }

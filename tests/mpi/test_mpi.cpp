@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -229,5 +230,79 @@ TEST(MpiRuns, ACutOrPaddedMessageIsAnError) {
     EXPECT_THROW(distributed::decodeRun(bytes.substr(0, cut)), std::runtime_error) << cut;
   EXPECT_THROW(distributed::decodeRun(bytes + "x"), std::runtime_error);
 }
+
+#ifdef ANNEVO_SWARMSIM
+// Every file below `dir`, by path relative to it.
+std::vector<fs::path> filesBelow(const fs::path& dir) {
+  std::vector<fs::path> out;
+  for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) out.push_back(fs::relative(e.path(), dir));
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// A manifest without its start and end times (the only lines that record the
+// time; docs/swarmsim.md).
+std::string withoutTimes(const std::string& manifest) {
+  std::istringstream in(manifest);
+  std::string out;
+  for (std::string line; std::getline(in, line);)
+    if (line.find("\"start\":") == std::string::npos && line.find("\"end\":") == std::string::npos) out += line + "\n";
+  return out;
+}
+
+TEST(MpiSeeds, TwoRanksAndTwoWorkersWriteTheFilesOfOneWorker) {
+  const fs::path dir = scratch("seeds");
+  const std::string base = std::string(ANNEVO_SWARMSIM) + " " +
+                           shellQuote(kSource + "/scenarios/obstacle_avoidance.xml") +
+                           " --seconds 2 --seeds 1-3 --output ";
+  // Each way into the same folder (the manifest records it), then moved aside.
+  const std::string out = shellQuote((dir / "out").string());
+  const Result one = shell(base + out + " --workers 1");
+  ASSERT_EQ(one.exitCode, 0) << one.output;
+  EXPECT_NE(one.output.find("swarmsim: 3 seeds into"), std::string::npos) << one.output;
+  fs::rename(dir / "out", dir / "one");
+  const Result ranks = shell(mpirun(2) + base + out);
+  ASSERT_EQ(ranks.exitCode, 0) << ranks.output;
+  fs::rename(dir / "out", dir / "ranks");
+  const Result workers = shell(base + out + " --workers 2");
+  ASSERT_EQ(workers.exitCode, 0) << workers.output;
+  fs::rename(dir / "out", dir / "workers");
+
+  const std::vector<fs::path> files = filesBelow(dir / "one");
+  std::size_t manifests = 0, others = 0;
+  for (const fs::path& f : files) (f.filename() == "manifest.json" ? manifests : others)++;
+  EXPECT_EQ(manifests, 3u);
+  EXPECT_GE(others, 3u);  // each seed's logs
+  for (const char* other : {"ranks", "workers"}) {
+    EXPECT_EQ(filesBelow(dir / other), files) << other;
+    for (const fs::path& f : files) {
+      const std::string a = readFile(dir / "one" / f), b = readFile(dir / other / f);
+      if (f.filename() == "manifest.json") {
+        EXPECT_EQ(withoutTimes(b), withoutTimes(a)) << other << "/" << f;
+        EXPECT_NE(withoutTimes(a), a);  // the times were there
+      } else {
+        EXPECT_EQ(b, a) << other << "/" << f;
+      }
+    }
+  }
+  // Different seeds, different runs.
+  for (const fs::path& f : files)
+    if (f.filename() != "manifest.json" && f.parent_path() == "seed-1")
+      EXPECT_NE(readFile(dir / "one" / f), readFile(dir / "one" / "seed-2" / f.filename())) << f;
+}
+
+TEST(MpiSeeds, AFailedSeedFailsTheCommandAndIsNamed) {
+  const fs::path dir = scratch("seeds_bad");
+  const Result r = shell(mpirun(2) + std::string(ANNEVO_SWARMSIM) + " " + shellQuote((dir / "missing.xml").string()) +
+                         " --seeds 4-5 --output " + shellQuote((dir / "out").string()));
+  EXPECT_NE(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("2 of 2 seeds failed (4, 5)"), std::string::npos) << r.output;
+  const Result bad =
+      shell(std::string(ANNEVO_SWARMSIM) + " x.xml --seeds 3-1 --output " + shellQuote((dir / "o").string()));
+  EXPECT_EQ(bad.exitCode, 2) << bad.output;
+  EXPECT_NE(bad.output.find("range 3-1 ends before it starts"), std::string::npos) << bad.output;
+}
+#endif
 
 }  // namespace
