@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config git file
-  clang                      # libFuzzer target for the .dot reader
+  clang                      # libFuzzer targets of the file readers (scripts/fuzz.sh, docs/fuzzing.md)
   libgtest-dev libgmock-dev libbenchmark-dev
   libgraphviz-dev graphviz   # NNInput / NNOutput (cgraph, gvc)
   libtinyxml2-dev            # scenario files
