@@ -100,6 +100,13 @@ std::optional<double> referenceValue(const nlohmann::json& reference, const char
 // apart from the number of runs and the evaluation cap. A run is copied when
 // it has the seed of one of this row's runs and its result cannot depend on
 // the cap: same cap, or solved within this row's cap.
+//
+// The file is checked as far as it can be (docs/experiments.md, "--reuse"):
+// every run's seed derives from its row's seed, it evaluated at least one
+// network and no more than its cap, completed no more generations than it
+// evaluated networks, and an unsolved run used the whole cap. Beyond that,
+// verify() re-runs one copied run of every row with this build and requires
+// the same result; the output JSON names the file and its SHA-256.
 class ReusedRuns {
  public:
   ReusedRuns() = default;
@@ -107,8 +114,13 @@ class ReusedRuns {
 
   bool active() const { return !file_.empty(); }
   const std::string& file() const { return file_; }
+  const std::string& sha256() const { return sha256_; }  // of the bytes read
   // Run r's earlier result where one can be copied, by run index.
   std::vector<std::optional<RunResult>> knownRuns(const Benchmark& row) const;
+  // Re-runs the first copied run of every row (known[r] from knownRuns) on
+  // `threads` threads and compares it with the copy: UserError naming the
+  // file, the row and the run when they differ. Returns the runs re-run.
+  std::size_t verify(const std::vector<Benchmark>& rows, const std::vector<BenchmarkJob>& jobs, unsigned threads) const;
 
  private:
   struct PreviousRow {
@@ -121,6 +133,7 @@ class ReusedRuns {
   PreviousRow readRow(const nlohmann::json& row, std::size_t i) const;
 
   std::string file_;
+  std::string sha256_;
   std::vector<PreviousRow> rows_;
 };
 

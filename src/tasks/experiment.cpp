@@ -2,6 +2,7 @@
 // docs/experiments.md).
 #include "tasks/experiment.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include "annevo/error.h"
 #include "annevo/number_text.h"
 #include "annevo/rng.h"
+#include "file_hash.h"
 #include "tasks/pole_variants.h"
 
 namespace tasks {
@@ -442,6 +444,7 @@ json withoutRunsAndCap(json setting) {
 
 ReusedRuns::ReusedRuns(std::string file) : file_(std::move(file)) {
   const std::string text = readText(file_, "--reuse: cannot open file");
+  sha256_ = annevo::run::sha256Hex(text.data(), text.size());
   json doc;
   try {
     doc = json::parse(text);
@@ -476,6 +479,48 @@ std::vector<std::optional<RunResult>> ReusedRuns::knownRuns(const Benchmark& row
   return known;
 }
 
+std::size_t ReusedRuns::verify(const std::vector<Benchmark>& rows, const std::vector<BenchmarkJob>& jobs,
+                               unsigned threads) const {
+  // One job per row with a copied run: that run to do, every other one known.
+  std::vector<BenchmarkJob> check;
+  std::vector<std::pair<std::size_t, std::size_t>> which;  // (row, run)
+  for (std::size_t r = 0; r < jobs.size(); ++r) {
+    const auto& known = jobs[r].known;
+    const auto first = std::find_if(known.begin(), known.end(), [](const auto& k) { return k.has_value(); });
+    if (first == known.end()) continue;
+    const std::size_t k = static_cast<std::size_t>(first - known.begin());
+    BenchmarkJob job{jobs[r].task, jobs[r].config, std::vector<std::optional<RunResult>>(jobs[r].config.runs)};
+    for (std::size_t i = 0; i < job.known.size(); ++i) {
+      if (i == k) continue;
+      RunResult skip;  // not run: a placeholder with the run's seed
+      skip.run = i;
+      skip.seed = annevo::deriveSeed(rows[r].setting.seed, {i});
+      job.known[i] = skip;
+    }
+    check.push_back(std::move(job));
+    which.emplace_back(r, k);
+  }
+  if (check.empty()) return 0;
+  const std::vector<std::vector<RunResult>> again = runBenchmarks(check, threads);
+  for (std::size_t j = 0; j < check.size(); ++j) {
+    const auto [r, k] = which[j];
+    const RunResult& copied = *jobs[r].known[k];
+    const RunResult& now = again[j][k];
+    auto text = [](const RunResult& x) {
+      return std::string("solved ") + (x.solved ? "true" : "false") + ", " + std::to_string(x.evaluations) +
+             " evaluations, " + std::to_string(x.generations) + " generations, best fitness " +
+             annevo::numberText(x.bestFitness);
+    };
+    if (copied.solved != now.solved || copied.evaluations != now.evaluations || copied.generations != now.generations ||
+        copied.bestFitness != now.bestFitness || copied.generalization != now.generalization)
+      fail("row " + std::to_string(r + 1) + " (" + rows[r].setting.algorithm + "), run " + std::to_string(k) +
+               " (seed " + std::to_string(copied.seed) + ")",
+           "the file says " + text(copied) + ", this build re-running it gives " + text(now) +
+               "; the file was changed or comes from another build (run without --reuse)");
+  }
+  return check.size();
+}
+
 void ReusedRuns::fail(const std::string& where, const std::string& message) const {
   throw annevo::UserError("--reuse: " + (where.empty() ? message : where + ": " + message), file_);
 }
@@ -494,6 +539,9 @@ ReusedRuns::PreviousRow ReusedRuns::readRow(const json& jr, std::size_t i) const
   PreviousRow row;
   row.key = withoutRunsAndCap(jr["setting"]);
   row.maxEvaluations = unsignedAt(jr["setting"], "max_evaluations", where + ".setting");
+  const std::uint64_t rowSeed = unsignedAt(jr["setting"], "seed", where + ".setting");
+  const std::uint64_t fileRuns =
+      std::max<std::uint64_t>(unsignedAt(jr["setting"], "runs", where + ".setting"), jr["runs"].size());
   for (std::size_t k = 0; k < jr["runs"].size(); ++k) {
     const json& jrun = jr["runs"][k];
     const std::string at = where + ".runs[" + std::to_string(k) + "]";
@@ -515,6 +563,20 @@ ReusedRuns::PreviousRow ReusedRuns::readRow(const json& jr, std::size_t i) const
         k < jr["timing"]["cpu_seconds"].size() && jr["timing"]["cpu_seconds"][k].is_number())
       r.cpuSeconds = jr["timing"]["cpu_seconds"][k].get<double>();  // older files have none
     if (r.evaluations > row.maxEvaluations) fail(at, "more evaluations than the row's max_evaluations");
+    // What every run of annevo gives (docs/experiments.md, "--reuse").
+    if (r.evaluations == 0) fail(at, "\"evaluations\": 0; expected at least one evaluated network");
+    if (r.generations > r.evaluations)
+      fail(at, "\"generations\": " + std::to_string(r.generations) + " > \"evaluations\": " +
+                   std::to_string(r.evaluations) + "; expected at least one evaluation per completed generation");
+    if (!r.solved && r.evaluations != row.maxEvaluations)
+      fail(at, "an unsolved run with " + std::to_string(r.evaluations) +
+                   " evaluations; expected an unsolved run to use the row's whole max_evaluations (" +
+                   std::to_string(row.maxEvaluations) + ")");
+    bool derived = false;
+    for (std::uint64_t k = 0; k < fileRuns && !derived; ++k) derived = annevo::deriveSeed(rowSeed, {k}) == r.seed;
+    if (!derived)
+      fail(at, "seed " + std::to_string(r.seed) + " is not the seed of any of the row's " + std::to_string(fileRuns) +
+                   " runs (derived from its seed " + std::to_string(rowSeed) + ")");
     row.runs.push_back(r);
   }
   return row;
@@ -625,7 +687,10 @@ json experimentJson(const Experiment& experiment, const std::vector<std::optiona
             {"columns", experiment.columns},
             {"rows", all},
             {"complete", complete}};
-  if (reused.active()) j["reused_from"] = reused.file();
+  if (reused.active()) {
+    j["reused_from"] = reused.file();
+    j["reused_sha256"] = reused.sha256();
+  }
   return j;
 }
 

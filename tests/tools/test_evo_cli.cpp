@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -418,3 +419,62 @@ TEST(EvoCli, MalformedExperimentFilesAreRejectedNamingTheFile) {
 }
 
 }  // namespace
+
+// A tampered --reuse file is caught where it can be: the structure of every
+// run (seed of the row, at least one evaluation, no more generations than
+// evaluations, an unsolved run at the cap) and a re-run of one copied run per
+// row with this build. The output names the file and its SHA-256.
+TEST(EvoCli, ExperimentReuseChecksTheFileAndRecordsItsHash) {
+  const fs::path dir = scratch("reuse_tampered");
+  std::ofstream(dir / "exp.json") << kExperiment;
+  const std::string exp = (dir / "exp.json").string();
+  const fs::path earlier = dir / "earlier.json";
+  ASSERT_EQ(annevo("experiment " + exp + " --runs 3 --json " + earlier.string()).exitCode, 0);
+  const json good = json::parse(readFile(earlier));
+
+  const Result ok = annevo("experiment " + exp + " --runs 3 --reuse " + earlier.string() + " --json " +
+                           (dir / "again.json").string());
+  ASSERT_EQ(ok.exitCode, 0) << ok.output;
+  EXPECT_NE(ok.output.find("2 re-run and matched"), std::string::npos) << ok.output;
+  FILE* p = popen(("sha256sum " + earlier.string()).c_str(), "r");
+  char hash[65] = {0};
+  ASSERT_TRUE(p && std::fread(hash, 1, 64, p) == 64);
+  pclose(p);
+  const json again = json::parse(readFile(dir / "again.json"));
+  EXPECT_EQ(again["reused_from"], earlier.string());
+  EXPECT_EQ(again["reused_sha256"], std::string(hash));
+  EXPECT_NE(ok.output.find(std::string("sha256 ") + hash), std::string::npos) << ok.output;
+
+  auto tampered = [&](const std::string& name, const std::function<void(json&)>& change) {
+    json j = good;
+    change(j["rows"][0]["runs"][0]);
+    std::ofstream(dir / name) << j.dump(2);
+    return annevo("experiment " + exp + " --runs 3 --reuse " + (dir / name).string());
+  };
+  // Fewer evaluations than the run took: only the re-run can tell.
+  const Result fewer =
+      tampered("fewer.json", [](json& run) { run["evaluations"] = run["evaluations"].get<std::uint64_t>() - 1; });
+  EXPECT_EQ(fewer.exitCode, 2) << fewer.output;
+  EXPECT_NE(fewer.output.find("fewer.json: --reuse: row 1 (random-search), run 0"), std::string::npos) << fewer.output;
+  EXPECT_NE(fewer.output.find("this build re-running it gives solved true"), std::string::npos) << fewer.output;
+
+  const Result unsolved = tampered("unsolved.json", [](json& run) { run["solved"] = false; });
+  EXPECT_EQ(unsolved.exitCode, 2) << unsolved.output;
+  EXPECT_NE(unsolved.output.find("expected an unsolved run to use the row's whole max_evaluations (5000)"),
+            std::string::npos)
+      << unsolved.output;
+  const Result generations = tampered("generations.json", [](json& run) { run["generations"] = 1000000; });
+  EXPECT_EQ(generations.exitCode, 2) << generations.output;
+  EXPECT_NE(generations.output.find("expected at least one evaluation per completed generation"), std::string::npos)
+      << generations.output;
+  const Result seed = tampered("seed.json", [](json& run) { run["seed"] = 12345; });
+  EXPECT_EQ(seed.exitCode, 2) << seed.output;
+  EXPECT_NE(seed.output.find("seed 12345 is not the seed of any of the row's 3 runs"), std::string::npos)
+      << seed.output;
+  const Result zero = tampered("zero.json", [](json& run) {
+    run["evaluations"] = 0;
+    run["generations"] = 0;
+  });
+  EXPECT_EQ(zero.exitCode, 2) << zero.output;
+  EXPECT_NE(zero.output.find("expected at least one evaluated network"), std::string::npos) << zero.output;
+}

@@ -292,8 +292,11 @@ void experiment(const ExperimentCommand& o) {
   std::vector<std::size_t> width;
   for (const std::string& h : header) width.push_back(std::max<std::size_t>(h.size(), 7));
 
-  if (reused.active())
-    std::cout << "--reuse: " << reusedTotal << " of " << runsTotal << " runs copied from " << reused.file() << "\n";
+  if (reused.active()) {
+    const std::size_t checked = reused.verify(rows, jobs, threads);
+    std::cout << "--reuse: " << reusedTotal << " of " << runsTotal << " runs copied from " << reused.file()
+              << " (sha256 " << reused.sha256() << "; " << checked << " re-run and matched)\n";
+  }
   if (!ex.title.empty()) std::cout << ex.title << "\n";
   if (!ex.source.empty()) std::cout << "(" << ex.source << ")\n";
   auto printLine = [&](const std::vector<std::string>& cells) {
