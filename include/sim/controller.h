@@ -72,7 +72,11 @@ class ControllerComponentBase : public GMComponent {
   bool connect(std::size_t connector) { return robot().connect(connector); }
   void disconnect(std::size_t connector) { robot().disconnect(connector); }
 
-  // Communication: delivered to the controllers of robot `receiver` within this tick.
+  // Communication: delivered to the controllers of robot `receiver` within
+  // this tick, when it is at most <World messageRange> away (default 1 m,
+  // chassis centre to centre; "inf" = everywhere), else dropped. For packets
+  // with line of sight, noise and losses, use a range-and-bearing device
+  // (Robot::setRabData, docs/robots.md).
   void sendToRobot(const std::string& receiver, const std::string& topic, const std::string& payload) {
     Message m;
     m.type = MessageType::RobotMessage;

@@ -58,7 +58,10 @@ std::vector<ParamSpec> worldSpecs() {
           ParamSpec::real("duration", d.duration, 0, 1e9, "default run length, s (--seconds/--steps override)"),
           ParamSpec::seed("seed", d.seed, "run seed (--seed overrides)"),
           ParamSpec::real("gravity", d.gravity, -100, 100, "gravity along z, m/s^2"),
-          ParamSpec::integer("solverIterations", d.solverIterations, 1, 1000, "dWorldQuickStep iterations")};
+          ParamSpec::integer("solverIterations", d.solverIterations, 1, 1000, "dWorldQuickStep iterations"),
+          ParamSpec::real("messageRange", d.messageRange, 0, ParamSpec::kNoLimit,
+                          "robot-to-robot messages reach robots at most this far, m; inf: everywhere")
+              .withInfinity()};
 }
 
 std::vector<ParamSpec> mapSpecs() {
@@ -173,6 +176,7 @@ class Parser {
     w.seed = a.getSeed("seed");
     w.gravity = a.getDouble("gravity");
     w.solverIterations = static_cast<int>(a.getInt("solverIterations"));
+    w.messageRange = a.getDouble("messageRange");
   }
 
   ObjectSpec object(const XMLElement* e, ObjectSpec::Shape shape) const {

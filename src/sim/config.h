@@ -26,6 +26,9 @@ struct WorldSpec {
   std::uint64_t seed = 1;     // run seed (--seed overrides)
   double gravity = -9.81;     // m/s^2 along z
   int solverIterations = 20;  // dWorldQuickStep iterations
+  // Robot-to-robot messages (sendToRobot) reach robots at most this far, m
+  // (chassis centre to centre); infinity: everywhere.
+  double messageRange = 1.0;
 };
 
 // A fixed or movable body of the map (<Box>, <Cylinder>, <Sphere>).

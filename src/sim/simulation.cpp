@@ -9,6 +9,7 @@
 #include "simulation.h"
 
 #include <cassert>
+#include <cmath>
 #include <exception>
 #include <thread>
 
@@ -120,16 +121,27 @@ struct Simulation::Impl : GameManager {
     m.robot = robot;
     return m;
   }
-  // MessageBus delivery: a robot message to its robot's controllers, any
-  // other to every component (by index: components added during delivery get
-  // the next messages).
+  // MessageBus delivery: a robot message to its robot's controllers when the
+  // sender is within <World messageRange> (or is no robot), any other to every
+  // component (by index: components added during delivery get the next
+  // messages).
   void deliver(const Message& m) {
     if (m.type == MessageType::RobotMessage) {
+      if (!inMessageRange(m.sender, m.robot)) return;
       for (auto* c : controllersOf(m.robot)) c->ProcessMessage(m);
       return;
     }
     const std::size_t n = components.size();
     for (std::size_t i = 0; i < n && i < components.size(); ++i) components[i]->ProcessMessage(m);
+  }
+  bool inMessageRange(const std::string& sender, const std::string& receiver) const {
+    const double range = scenario.world.messageRange;
+    if (std::isinf(range)) return true;
+    const Robot* from = scene.findRobot(sender);
+    const Robot* to = scene.findRobot(receiver);
+    if (!from || !to) return from == nullptr;  // a component that is no robot reaches every robot
+    const Pose a = from->pose(), b = to->pose();
+    return std::hypot(a.x - b.x, a.y - b.y) <= range;
   }
   void eraseComponent(const std::string& name) {
     for (std::size_t i = 0; i < components.size(); ++i) {

@@ -8,6 +8,7 @@
 #include <functional>
 #include <map>
 
+#include "annevo/error.h"
 #include "sim/arena.h"
 #include "sim/controller.h"
 #include "sim_test_util.h"
@@ -176,6 +177,30 @@ TEST(Arena, ARobotMessageReachesOnlyTheReceiversControllersWithinTheTick) {
   EXPECT_EQ(e0.received, 0);
   EXPECT_EQ(e1.received, 1);
   EXPECT_EQ(e1.last, "r0:ping:hello@2");
+}
+
+TEST(Arena, ARobotMessageTravelsNoFartherThanTheWorldsMessageRange) {
+  // r0 and r1 start 0.71 m apart and drive side by side.
+  for (const auto& [range, expected] : std::vector<std::pair<std::string, int>>{
+           {"", 1}, {"0.8", 1}, {"0.6", 0}, {"inf", 1}}) {
+    std::string xml = kTwoRobots;
+    if (!range.empty()) xml.insert(xml.find("<Map"), "<World messageRange=\"" + range + "\"/>");
+    auto s = simtest::make(xml);
+    sim::GameManager& gm = s->gameManager();
+    gm.registerControllerType("Echo", [] { return std::make_unique<Echo>(); });
+    sim::ControllerSpec spec;
+    spec.className = "Echo";
+    spec.name = "e0";
+    spec.robotToControl = "r0";
+    s->arena().addController(spec);
+    spec.name = "e1";
+    spec.robotToControl = "r1";
+    auto& e1 = static_cast<Echo&>(s->arena().addController(spec));
+    s->run(5);
+    EXPECT_EQ(e1.received, expected) << "messageRange=" << range;
+  }
+  EXPECT_THROW(simtest::make(std::string(kTwoRobots).insert(10, "<World messageRange=\"-1\"/>")),
+               annevo::UserError);
 }
 
 TEST(Arena, MessagesStartTickAndStopArriveInOrder) {
