@@ -189,7 +189,9 @@ std::string layoutAndRender(Agraph_t* g, const std::string& format, const std::f
   if (!reply.empty() && reply[0] == 'O' && WIFEXITED(status) && WEXITSTATUS(status) == 0) return reply.substr(1);
   if (!reply.empty() && reply[0] == 'E') throw annevo::UserError(what + "failed: " + reply.substr(1));
   throw annevo::UserError(what + "failed (the layout process exited with status " +
-                          std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
+                          std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
+                          "; Graphviz exits this way when it runs out of memory, here at most " +
+                          std::to_string(kLayoutBytes >> 30) + " GiB)");
 }
 
 }  // namespace ann::detail
