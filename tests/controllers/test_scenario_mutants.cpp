@@ -77,8 +77,15 @@ std::string mutate(const std::string& text, annevo::Rng& rng, std::string& what)
 TEST(ScenarioMutants, EveryBrokenShippedScenarioLoadsOrFailsWithAUserErrorNamingTheFile) {
   const fs::path dir = fs::path(ANNEVO_SOURCE_DIR) / "scenarios";
   std::vector<fs::path> files;
+  // Not the generated swarm_N.xml (scripts/make_swarm_scenario.py): one robot
+  // and one controller repeated N times, whose mutants would build N robots
+  // each to test the same lines as the other files.
+  auto generated = [](const std::string& stem) {
+    return stem.size() > 6 && stem.rfind("swarm_", 0) == 0 &&
+           stem.find_first_not_of("0123456789", 6) == std::string::npos;
+  };
   for (const fs::directory_entry& e : fs::directory_iterator(dir))
-    if (e.path().extension() == ".xml") files.push_back(e.path());
+    if (e.path().extension() == ".xml" && !generated(e.path().stem().string())) files.push_back(e.path());
   std::sort(files.begin(), files.end());
   ASSERT_GE(files.size(), 5u);
   const std::string out = ctest::freshDir("mutants");
