@@ -18,7 +18,6 @@
 // Parameters: docs/plugin.md.
 #pragma once
 
-#include <fstream>
 #include <limits>
 #include <map>
 #include <memory>
@@ -27,6 +26,7 @@
 #include <vector>
 
 #include "ann/rtnn.h"
+#include "annevo/files.h"
 #include "controllers/ann_driver.h"
 #include "controllers/fitness.h"
 #include "evo/algorithm.h"
@@ -115,7 +115,7 @@ class RobotController : public sim::ControllerComponentBase, public FoodListener
   bool pngWarned_ = false;  // a best.png could not be drawn (said once)
   std::vector<double> reevalScores_;
 
-  std::ofstream evalLog_, genLog_;
+  annevo::StreamedOutput evalLog_, genLog_;  // docs/files.md
 };
 
 // The "AnnDriver" controller type: drives its robot with the network of

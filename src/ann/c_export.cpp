@@ -24,6 +24,7 @@
 
 #include "ann/nn_io.h"
 #include "annevo/error.h"
+#include "annevo/files.h"
 
 namespace ann {
 
@@ -461,10 +462,7 @@ void writeCExport(const CExport& code, const std::string& dir, const std::string
     throw annevo::UserError("not a folder (the output folder must exist)", dir);
   const std::string base = (std::filesystem::path(dir) / prefix).string();
   const std::pair<std::string, std::string_view> files[] = {{base + ".h", code.header}, {base + ".c", code.source}};
-  for (const auto& [path, bytes] : files)
-    if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
-      throw annevo::UserError("exists and is not a regular file (it would be replaced)", path);
-  writeFilesAtomically(files);
+  annevo::writeFilesAtomically(files);  // only regular files are replaced (docs/files.md)
 }
 
 }  // namespace ann

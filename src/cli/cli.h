@@ -24,9 +24,19 @@ namespace annevo::cli {
 inline constexpr int kExitUserError = 2;
 inline constexpr int kExitInternalError = 3;
 
+// `text` with control characters other than newline and tab (an ANSI escape
+// sequence's ESC, a carriage return) written as \xHH, so that a file name or
+// value quoted in a message cannot drive the terminal.
+std::string terminalSafe(const std::string& text);
+
 // Parses argv into `app` and calls `run` (which may be empty when the app's
-// subcommand callbacks do the work); prints "PROGRAM: MESSAGE" for errors.
+// subcommand callbacks do the work); prints "PROGRAM: MESSAGE" for errors
+// (terminalSafe).
 int runMain(const std::string& program, CLI::App& app, int argc, char** argv, const std::function<int()>& run = {});
+
+// A check for options that name a file or a folder: an empty name ("--json
+// \"\"") is refused instead of meaning "not given".
+CLI::Validator fileName();
 
 class Flags {
  public:

@@ -145,13 +145,15 @@ void RobotController::initialize() {
 
   // Logs.
   if (!c.output.empty()) {
-    std::error_code ec;
-    fs::create_directories(c.output, ec);
-    evalLog_.open(c.output + "/evaluations.csv");
-    genLog_.open(c.output + "/generations.csv");
-    if (ec || !evalLog_ || !genLog_) throw paramError("output", "a writable folder", c.output);
-    evalLog_ << "robot,evaluation,generation,phase,fitness,neurons,links,time\n";
-    genLog_ << "robot,generation,evaluations,best,mean,median,bestSoFar,time\n";
+    try {
+      annevo::createOutputFolder(c.output, "the log folder");
+      evalLog_.open(c.output + "/evaluations.csv", "the evaluation log");
+      genLog_.open(c.output + "/generations.csv", "the generation log");
+    } catch (const annevo::UserError& e) {
+      throw paramError("output", "a writable folder whose parent exists (" + std::string(e.what()) + ")", c.output);
+    }
+    evalLog_.stream() << "robot,evaluation,generation,phase,fitness,neurons,links,time\n";
+    genLog_.stream() << "robot,generation,evaluations,best,mean,median,bestSoFar,time\n";
   }
 
   // The first network.
@@ -290,10 +292,10 @@ void RobotController::endEvaluation() {
 }
 
 void RobotController::logEvaluation(double fitness, const char* phase, std::size_t generation, const ann::RTNN& net) {
-  if (!evalLog_.is_open()) return;
-  evalLog_ << robotName() << ',' << evaluation_ << ',' << generation << ',' << phase << ','
-           << annevo::numberText(fitness) << ',' << net.neuroncount() << ',' << net.linkcount() << ','
-           << annevo::numberText(endTime()) << '\n';
+  if (!evalLog_.isOpen()) return;
+  evalLog_.stream() << robotName() << ',' << evaluation_ << ',' << generation << ',' << phase << ','
+                    << annevo::numberText(fitness) << ',' << net.neuroncount() << ',' << net.linkcount() << ','
+                    << annevo::numberText(endTime()) << '\n';
   evalLog_.flush();  // a run may end at any evaluation (requestStop)
 }
 
@@ -305,10 +307,10 @@ void RobotController::logGeneration(std::size_t generation) {
   const double mean = std::accumulate(s.begin(), s.end(), 0.0) / static_cast<double>(s.size());
   const std::size_t n = s.size();
   const double median = n % 2 ? s[n / 2] : (s[n / 2 - 1] + s[n / 2]) / 2.0;
-  if (!genLog_.is_open()) return;
-  genLog_ << robotName() << ',' << generation << ',' << evaluation_ << ',' << annevo::numberText(s.back()) << ','
-          << annevo::numberText(mean) << ',' << annevo::numberText(median) << ',' << annevo::numberText(bestFitness_)
-          << ',' << annevo::numberText(endTime()) << '\n';
+  if (!genLog_.isOpen()) return;
+  genLog_.stream() << robotName() << ',' << generation << ',' << evaluation_ << ',' << annevo::numberText(s.back())
+                   << ',' << annevo::numberText(mean) << ',' << annevo::numberText(median) << ','
+                   << annevo::numberText(bestFitness_) << ',' << annevo::numberText(endTime()) << '\n';
   genLog_.flush();
   evalLog_.flush();
 }

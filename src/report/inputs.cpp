@@ -5,12 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <sstream>
 
 #include "ann/nn_io.h"
 #include "annevo/error.h"
+#include "annevo/files.h"
 #include "annevo/number_text.h"
 
 namespace fs = std::filesystem;
@@ -44,16 +44,7 @@ std::string textAt(const json& j, const char* key) {
 
 }  // namespace
 
-std::string readFile(const std::string& path, const std::string& what) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw UserError("is a folder; expected " + what, path);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw UserError("cannot open " + what, path);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw UserError("cannot read " + what, path);
-  return buffer.str();
-}
+std::string readFile(const std::string& path, const std::string& what) { return annevo::readFile(path, what); }
 
 // --- CSV ----------------------------------------------------------------------
 

@@ -12,6 +12,7 @@
 
 #include "ann/nn_io.h"
 #include "annevo/error.h"
+#include "annevo/files.h"
 #include "annevo/number_text.h"
 #include "report/charts.h"
 #include "report/inputs.h"
@@ -648,28 +649,20 @@ Report buildReport(const ReportOptions& options) {
 
 std::vector<std::string> writeReport(const ReportOptions& options) {
   // The output first: a mistake there should not wait for the whole report.
-  std::error_code ec;
-  if (options.output.empty()) throw UserError("-o: expected the HTML file to write");
-  if (fs::is_directory(options.output, ec)) throw UserError("-o: is a folder; expected a file name", options.output);
-  const fs::path parent = fs::absolute(options.output, ec).parent_path();
-  if (!fs::is_directory(parent, ec))
-    throw UserError("-o: the folder " + parent.string() + " does not exist", options.output);
-  if (!options.figuresDir.empty()) {
-    fs::create_directories(options.figuresDir, ec);
-    if (ec || !fs::is_directory(options.figuresDir))
-      throw UserError("--figures: cannot create the folder" + (ec ? ": " + ec.message() : ""), options.figuresDir);
-  }
+  // (docs/files.md: a regular file or nothing is replaced; no parent folder is created.)
+  annevo::checkOutputFile(options.output, "-o");
+  if (!options.figuresDir.empty()) annevo::createOutputFolder(options.figuresDir, "--figures");
   const Report r = buildReport(options);
   std::vector<std::string> written;
   for (const Figure& f : r.figures) {
     if (options.figuresDir.empty()) break;
     const std::string base = (fs::path(options.figuresDir) / f.name).string();
-    ann::writeFileAtomically(base + ".svg", "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + f.svg);
-    ann::writeFileAtomically(base + ".png", svgToPng(f.svg));
+    annevo::writeFileAtomically(base + ".svg", "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + f.svg, "--figures");
+    annevo::writeFileAtomically(base + ".png", svgToPng(f.svg), "--figures");
     written.push_back(base + ".svg");
     written.push_back(base + ".png");
   }
-  ann::writeFileAtomically(options.output, r.html);
+  annevo::writeFileAtomically(options.output, r.html, "-o");
   written.push_back(options.output);
   return written;
 }

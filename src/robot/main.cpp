@@ -24,6 +24,7 @@
 #include <optional>
 
 #include "annevo/error.h"
+#include "annevo/files.h"
 #include "annevo/number_text.h"
 #include "annevo/params.h"
 #include "cli.h"
@@ -92,11 +93,7 @@ int run(const Options& o) {
   const double dt = file.scenario.world.timeStep;
   const double seconds = o.haveSeconds ? o.seconds : file.scenario.world.duration;
   const std::uint64_t seed = o.haveSeed ? o.seed : file.scenario.world.seed;
-  if (!o.output.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(o.output, ec);
-    if (ec) throw annevo::UserError("cannot create the output folder: " + ec.message(), o.output);
-  }
+  if (!o.output.empty()) annevo::createOutputFolder(o.output, "--output");
 
   ros::master::setRetryTimeout(ros::WallDuration(1.0));
   if (!ros::master::check())
@@ -176,9 +173,13 @@ int main(int argc, char** argv) {
   using annevo::ParamSpec;
   CLI::App app{"annevo-robot: a robot file's controller on a robot through ROS 1 (docs/real-robot.md)"};
   Options o;
-  app.add_option("robotfile", o.file, "Robot file: a scenario file's <World>, <Robot> and <Controller>")->required();
+  app.add_option("robotfile", o.file, "Robot file: a scenario file's <World>, <Robot> and <Controller>")
+      ->required()
+      ->check(annevo::cli::fileName());
   app.add_option("--robot", o.robot, "The <Robot> to run (default: the file's only one, or its only external one)");
-  app.add_option("--output", o.output, "Folder of the controller's logs and best networks (default: none)");
+  app.add_option("--output", o.output,
+                 "Folder of the controller's logs and best networks; its parent must exist (default: none)")
+      ->check(annevo::cli::fileName());
   app.add_option("--namespace", o.ns, "ROS namespace of the robot's topics (default: the robot's name)");
   app.add_flag("--sim-time", o.simTime, "Run on simulated time (/clock, sets /use_sim_time), e.g. with swarmsim --ros");
   annevo::cli::Flags numbers(

@@ -10,11 +10,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 
 #include "annevo/error.h"
+#include "annevo/files.h"
 #include "annevo/number_text.h"
 #include "sim/game_manager.h"
 
@@ -511,16 +511,10 @@ void resolveControllerType(ControllerSpec& c, const std::string& scenarioDir, co
 }
 
 void GetConfig::parseFile(const std::string& file) {
-  std::error_code ec;
-  if (fs::is_directory(file, ec))
-    throw annevo::UserError("is a directory; expected an XML scenario file (e.g. scenarios/food_gathering.xml)", file);
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw annevo::UserError("cannot open the scenario file; expected a readable XML file", file);
-  std::stringstream ss;
-  ss << in.rdbuf();
+  const std::string xml = annevo::readFile(file, "an XML scenario file (e.g. scenarios/food_gathering.xml)");
   std::string dir = fs::path(file).parent_path().string();
   if (dir.empty()) dir = ".";
-  parseString(ss.str(), file, dir);
+  parseString(xml, file, dir);
 }
 
 void GetConfig::parseString(const std::string& xml, const std::string& file, const std::string& dir) {

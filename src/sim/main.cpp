@@ -40,6 +40,8 @@
 #include <thread>
 
 #include "annevo/error.h"
+#include "annevo/files.h"
+#include "annevo/number_text.h"
 #include "annevo/params.h"
 #include "cli.h"
 #include "distributed/cluster.h"
@@ -63,6 +65,11 @@ namespace {
 
 constexpr double kMaxSeconds = 1e9;            // s: about 32 years of simulated time
 constexpr long long kMaxSteps = 100000000000;  // ticks
+
+// K of --screenshot-every K DIR.
+annevo::ParamSpec screenshotEverySpec() {
+  return annevo::ParamSpec::integer("K", 1, 1, kMaxSteps, "a picture every K ticks");
+}
 
 struct Options {
   std::string scenario;
@@ -121,46 +128,31 @@ std::string defaultOutputDir(std::uint64_t seed) {
   return dir;
 }
 
-// The pose trace, written to FILE.tmp and renamed when complete.
+// The pose trace, written to a temporary file beside FILE and renamed when
+// complete (docs/files.md).
 class Trace {
  public:
-  explicit Trace(const std::string& file) : file_(file), tmp_(file + ".tmp"), out_(tmp_) {
-    if (!out_) throw annevo::UserError("cannot write the trace file; expected a writable path", file);
-    out_ << "time,robot,x,y,z,yaw\n" << std::setprecision(9);
+  explicit Trace(const std::string& file) : out_(file, "--trace") {
+    out_.stream() << "time,robot,x,y,z,yaw\n" << std::setprecision(9);
   }
   void write(sim::Simulation& s) {
+    std::ostream& out = out_.stream();
     for (sim::Robot* r : s.gameManager().robots()) {
       const sim::Pose p = r->pose();
-      out_ << s.time() << ',' << r->name() << ',' << p.x << ',' << p.y << ',' << p.z << ',' << p.yaw << '\n';
+      out << s.time() << ',' << r->name() << ',' << p.x << ',' << p.y << ',' << p.z << ',' << p.yaw << '\n';
     }
   }
-  void commit() {
-    out_.close();
-    if (!out_) throw annevo::UserError("writing the trace failed", file_);
-    fs::rename(tmp_, file_);
-  }
-  ~Trace() {
-    if (out_.is_open()) {
-      out_.close();
-      std::error_code ec;
-      fs::remove(tmp_, ec);
-    }
-  }
+  void commit() { out_.commit(); }
 
  private:
-  std::string file_, tmp_;
-  std::ofstream out_;
+  annevo::AtomicOutput out_;
 };
 
 // An output file named on the command line is checked before the run, not
-// after it: its folder must exist and it must not be a folder.
+// after it (docs/files.md): its folder must exist, and it must be a regular
+// file or nothing.
 void checkOutputFile(const std::string& path, const std::string& flag) {
-  if (path.empty()) return;
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw annevo::UserError(flag + ": is a folder; expected a file name", path);
-  const fs::path parent = fs::absolute(path, ec).parent_path();
-  if (!fs::is_directory(parent, ec))
-    throw annevo::UserError(flag + ": the folder " + parent.string() + " does not exist", path);
+  if (!path.empty()) annevo::checkOutputFile(path, flag);
 }
 
 // --list-controllers: the controller types the scenario's plugins register
@@ -196,24 +188,12 @@ int run(const Options& o) {
   if (wantsPictures)
     throw annevo::UserError("this swarmsim was built without OpenSceneGraph; --gui and --screenshot are unavailable");
 #endif
-  if (wantsPictures && !std::getenv("DISPLAY"))
-    throw annevo::UserError(
-        "--gui/--screenshot need an X display and DISPLAY is unset; for pictures without a "
-        "screen run under Xvfb: xvfb-run -a swarmsim SCENARIO.xml --screenshot out.png");
   long long every = 0;
   std::string everyDir;
   if (!o.screenshotEvery.empty()) {
-    const std::string& k = o.screenshotEvery[0];
-    char* end = nullptr;
-    every = std::strtoll(k.c_str(), &end, 10);
-    if (!end || *end || every <= 0)
-      throw annevo::UserError("--screenshot-every K DIR: expected a positive integer K, got '" + k + "'");
+    const annevo::ParamOrigin flag{"--screenshot-every K DIR", {}, 0, {}, ""};
+    every = annevo::parseValue(screenshotEverySpec(), o.screenshotEvery[0], flag).numbers.at(0);
     everyDir = o.screenshotEvery[1];
-    std::error_code ec;
-    fs::create_directories(everyDir, ec);
-    if (ec || !fs::is_directory(everyDir, ec))
-      throw annevo::UserError("--screenshot-every: cannot create the folder" + (ec ? ": " + ec.message() : ""),
-                              everyDir);
   }
 
   sim::GetConfig config;
@@ -237,18 +217,28 @@ int run(const Options& o) {
   }
   const std::uint64_t seed = o.seed.value_or(scenario.world.seed);
   const std::string outputDir = o.output.empty() ? defaultOutputDir(seed) : o.output;
-  std::error_code ec;
-  fs::create_directories(outputDir, ec);
-  if (ec) throw annevo::UserError("cannot create the output folder: " + ec.message(), outputDir);
+  if (o.output.empty()) annevo::createOutputFolder("runs", "the default output folder");
+  annevo::createOutputFolder(outputDir, "--output");
   checkOutputFile(o.trace, "--trace");  // after the output folder, which may hold them
   checkOutputFile(o.screenshot, "--screenshot");
+  if (!everyDir.empty()) annevo::createOutputFolder(everyDir, "--screenshot-every");
+  if (wantsPictures && !std::getenv("DISPLAY"))
+    throw annevo::UserError(
+        "--gui/--screenshot need an X display and DISPLAY is unset; for pictures without a "
+        "screen run under Xvfb: xvfb-run -a swarmsim SCENARIO.xml --screenshot out.png");
 
   const double dt = scenario.world.timeStep;
   std::uint64_t total = 0;
-  if (o.steps)
+  if (o.steps) {
     total = static_cast<std::uint64_t>(*o.steps);
-  else
-    total = static_cast<std::uint64_t>(std::llround((o.seconds ? *o.seconds : scenario.world.duration) / dt));
+  } else {
+    const double seconds = o.seconds ? *o.seconds : scenario.world.duration;
+    if (seconds / dt > static_cast<double>(kMaxSteps))
+      throw annevo::UserError((o.seconds ? "--seconds " : "<World duration> ") + annevo::numberText(seconds) +
+                              " at a time step of " + annevo::numberText(dt) + " s is more than " +
+                              std::to_string(kMaxSteps) + " ticks; expected at most that many");
+    total = static_cast<std::uint64_t>(std::llround(seconds / dt));
+  }
 
   annevo::run::Manifest manifest("swarmsim", o.argc, o.argv);
   manifest.setSeed(seed);
@@ -380,7 +370,7 @@ int main(int argc, char** argv) {
   using annevo::ParamSpec;
   CLI::App app{"swarmsim: the annevo simulator host (ODE physics, OpenSceneGraph pictures, XML scenarios, plugins)"};
   Options o;
-  app.add_option("scenario", o.scenario, "Scenario file (docs/scenario-format.md)");
+  app.add_option("scenario", o.scenario, "Scenario file (docs/scenario-format.md)")->check(annevo::cli::fileName());
   // Numbers through the parameter layer: finite ranges, one syntax (docs/parameters.md).
   annevo::cli::Flags numbers(
       app, {ParamSpec::real("seconds", 60, 0, kMaxSeconds, "simulated seconds to run (default: <World duration>)"),
@@ -388,31 +378,37 @@ int main(int argc, char** argv) {
             ParamSpec::seed("seed", 1, "run seed (default: <World seed>)"),
             ParamSpec::integer("scene_every", 0, 1, 1000000000,
                                "record the scene every K ticks into OUTPUT/scene.jsonl, the replay of `annevo report` "
-                               "(docs/report.md)")});
+                               "(docs/report.md)"),
+            ParamSpec::real("ros_timeout", 10, 0.001, 3600,
+                            "wall seconds to wait for a controller to connect or answer a tick")});
   numbers.option("seconds")->excludes(numbers.option("steps"));
-  app.add_option("--output", o.output, "The run's output folder, handed to plugins (default: runs/DATE-TIME-seedS)");
-  app.add_option("--trace", o.trace, "Write every robot's pose each tick as CSV (time,robot,x,y,z,yaw)");
+  app.add_option("--output", o.output,
+                 "The run's output folder, handed to plugins; its parent must exist (default: runs/DATE-TIME-seedS)")
+      ->check(annevo::cli::fileName());
+  app.add_option("--trace", o.trace, "Write every robot's pose each tick as CSV (time,robot,x,y,z,yaw)")
+      ->check(annevo::cli::fileName());
   app.add_flag("--gui", o.gui, "Open a window (orbit camera: drag to rotate, wheel to zoom)");
-  app.add_option("--screenshot", o.screenshot, "Write a picture of the final scene (PNG)");
+  app.add_option("--screenshot", o.screenshot, "Write a picture of the final scene (PNG)")
+      ->check(annevo::cli::fileName());
   app.add_option("--screenshot-every", o.screenshotEvery, "Write a picture every K ticks into DIR")
       ->expected(2)
-      ->type_name("K DIR");
+      ->type_name("K DIR")
+      ->check(annevo::cli::fileName());
   app.add_flag("--rays", o.rays, "Draw sensor rays in pictures");
   app.add_flag("--quiet", o.quiet, "No progress line or summary");
   app.add_flag("--ros", o.ros,
                "Robots with external=\"true\" take their controller from ROS topics, at simulated time "
                "(docs/real-robot.md)");
-  app.add_option("--ros-timeout", o.rosTimeout,
-                 "Wall seconds to wait for a controller to connect or answer a tick (default 10)")
-      ->check(CLI::Range(0.001, 3600.0));
   app.add_option("--plugin-path", o.pluginTrust.folders,
                  "A trusted plugin folder: bare library names (libann.so) are looked up here first; repeatable "
                  "(also ANNEVO_PLUGIN_PATH; docs/plugin.md)")
-      ->type_name("DIR");
+      ->type_name("DIR")
+      ->check(annevo::cli::fileName());
   app.add_option("--allow-plugin", o.pluginTrust.allowed,
                  "Trust this plugin library file wherever it is (a scenario that names a plugin runs its code); "
                  "repeatable")
-      ->type_name("FILE");
+      ->type_name("FILE")
+      ->check(annevo::cli::fileName());
   bool list = false;
   app.add_flag("--list-controllers", list,
                "List the controller types of the scenario's plugins (or of libann.so) with their parameters");
@@ -441,6 +437,7 @@ int main(int argc, char** argv) {
     if (n.wasGiven("steps")) o.steps = n.getInt("steps");
     if (n.wasGiven("seed")) o.seed = n.getSeed("seed");
     if (n.wasGiven("scene_every")) o.sceneEvery = static_cast<std::uint64_t>(n.getInt("scene_every"));
+    o.rosTimeout = n.getDouble("ros_timeout");
     if (!seeds.empty()) {
       if (o.output.empty()) throw annevo::UserError("--seeds needs --output DIR (every seed runs into DIR/seed-K)");
       return sim::runSeeds(argc, argv, seeds, o.output, workers);

@@ -23,10 +23,12 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <unordered_map>
 #include <unordered_set>
 
 #include "annevo/error.h"
+#include "annevo/files.h"
 
 namespace sim {
 
@@ -233,8 +235,12 @@ void Renderer::writeScreenshot(const std::string& file) {
   if (impl_->mode != Mode::Offscreen)
     throw annevo::UserError("screenshots are taken by an offscreen renderer", file);
   impl_->frame();
-  if (!osgDB::writeImageFile(*impl_->image, file))
+  // Written beside `file` under a temporary name with the same extension
+  // (osgDB picks the format from it), then renamed (docs/files.md).
+  annevo::AtomicOutput out(file, "the picture", std::filesystem::path(file).extension().string());
+  if (!osgDB::writeImageFile(*impl_->image, out.temporaryPath()))
     throw annevo::UserError("cannot write the picture; expected a writable path ending in .png", file);
+  out.commit();
 }
 
 }  // namespace sim

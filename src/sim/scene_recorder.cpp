@@ -70,8 +70,7 @@ std::string bodyJson(int id, const char* kind, const DrawItem& d, const std::str
 }  // namespace
 
 SceneRecorder::SceneRecorder(Simulation& simulation, std::string file, std::uint64_t everyTicks)
-    : file_(std::move(file)), tmp_(file_ + ".tmp"), out_(tmp_, std::ios::binary), every_(everyTicks) {
-  if (!out_) throw annevo::UserError("cannot write the scene file; expected a writable output folder", file_);
+    : file_(std::move(file)), output_(file_, "the scene file"), out_(output_.stream()), every_(everyTicks) {
   const Scenario& s = simulation.scenario();
   out_ << "{\"format\":\"annevo-scene\",\"version\":1,\"scenario\":"
        << jsonString(std::filesystem::path(s.file).filename().string())
@@ -81,23 +80,13 @@ SceneRecorder::SceneRecorder(Simulation& simulation, std::string file, std::uint
   frame(simulation);
 }
 
-SceneRecorder::~SceneRecorder() {
-  if (out_.is_open()) {
-    out_.close();
-    std::error_code ec;
-    std::filesystem::remove(tmp_, ec);
-  }
-}
-
 void SceneRecorder::afterTick(Simulation& simulation) {
   if (simulation.tick() % every_ == 0) frame(simulation);
 }
 
 void SceneRecorder::commit(Simulation& simulation) {
   if (simulation.tick() != lastTick_) frame(simulation);
-  out_.close();
-  if (!out_) throw annevo::UserError("writing the scene file failed", file_);
-  std::filesystem::rename(tmp_, file_);
+  output_.commit();
 }
 
 void SceneRecorder::frame(Simulation& simulation) {

@@ -14,15 +14,16 @@
 //      Robot::pose().
 // Ids are dense and given in order of appearance, numbers are printed with a
 // fixed precision (0.01 mm, 0.0001 rad), so a seeded run writes the same
-// bytes every time. The file is written to FILE.tmp and renamed by commit().
+// bytes every time. The file is written to a temporary file beside it and
+// renamed by commit() (annevo::AtomicOutput, docs/files.md).
 #pragma once
 
 #include <cstdint>
-#include <fstream>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "annevo/files.h"
 #include "simulation.h"
 
 namespace sim {
@@ -32,7 +33,6 @@ class SceneRecorder {
   // Opens `file` (annevo::UserError if it cannot be written) and records the
   // current state as the first frame.
   SceneRecorder(Simulation& simulation, std::string file, std::uint64_t everyTicks);
-  ~SceneRecorder();
   SceneRecorder(const SceneRecorder&) = delete;
   SceneRecorder& operator=(const SceneRecorder&) = delete;
 
@@ -49,8 +49,9 @@ class SceneRecorder {
   };
   void frame(Simulation& simulation);
 
-  std::string file_, tmp_;
-  std::ofstream out_;
+  std::string file_;
+  annevo::AtomicOutput output_;
+  std::ostream& out_;
   std::uint64_t every_;
   std::uint64_t lastTick_ = 0;
   int nextId_ = 0;

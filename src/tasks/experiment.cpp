@@ -6,11 +6,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 
 #include "annevo/error.h"
+#include "annevo/files.h"
 #include "annevo/number_text.h"
 #include "annevo/rng.h"
 #include "file_hash.h"
@@ -55,16 +55,6 @@ std::string keyList() {
   std::string out;
   for (const ParamSpec& s : Setting::specs()) out += (out.empty() ? "" : ", ") + s.name;
   return out;
-}
-
-std::string readText(const std::string& path, const std::string& cannotOpen) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw annevo::UserError("is a directory; expected a JSON file", path);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw annevo::UserError(cannotOpen, path);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
 }
 
 // Line (from 1) of byte offset `byte` in `text`.
@@ -278,7 +268,7 @@ json Benchmark::settingJson() const {
 // --- experiment files ----------------------------------------------------------------
 
 Experiment readExperiment(const std::string& file, const ParamMap& overrides) {
-  const std::string text = readText(file, "cannot open experiment file");
+  const std::string text = annevo::readFile(file, "a JSON experiment file (docs/experiments.md)");
   json doc;
   try {
     doc = json::parse(text, nullptr, true, /*ignore_comments=*/true);
@@ -443,7 +433,7 @@ json withoutRunsAndCap(json setting) {
 }  // namespace
 
 ReusedRuns::ReusedRuns(std::string file) : file_(std::move(file)) {
-  const std::string text = readText(file_, "--reuse: cannot open file");
+  const std::string text = annevo::readFile(file_, "the --json output of annevo experiment (--reuse)");
   sha256_ = annevo::run::sha256Hex(text.data(), text.size());
   json doc;
   try {

@@ -171,7 +171,7 @@ TEST_F(CExportCli, MistakesAreClearErrorsAndWriteNothing) {
   writeText(dir_.path() / "out" / "p.h", "old");
   const Result r = annevo({"net", "export", mlp, "--prefix", "p", "-o", out});
   EXPECT_EQ(r.exitCode, 2);
-  EXPECT_NE(r.out.find("p.c: exists and is not a regular file"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("p.c: is a directory; expected a regular file or a new file name"), std::string::npos) << r.out;
   EXPECT_EQ(readText(dir_.path() / "out" / "p.h"), "old");
   EXPECT_EQ(filesIn(out), (std::vector<std::string>{"p.c", "p.h"}));
 }

@@ -211,7 +211,8 @@ TEST(ReportCommand, BadInputIsAUserErrorAndWritesNothing) {
       {(dir / "broken.json").string() + out, "broken.json:1: invalid JSON"},
       {(dir / "other.json").string() + out, "other.json: expected the --json output of annevo benchmark"},
       {(dir / "good").string() + " -o " + (dir / "no/such/folder/r.html").string(), "-o: the folder"},
-      {(dir / "good").string() + " -o " + dir.string(), "-o: is a folder; expected a file name"},
+      {(dir / "good").string() + " -o " + dir.string(),
+       "-o: is a directory; expected a regular file or a new file name"},
   };
   for (const Case& c : cases) {
     const auto [code, err] = runAnnevo("report " + c.args, dir);

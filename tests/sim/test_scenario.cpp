@@ -216,7 +216,7 @@ TEST(Scenario, SwarmsimRejectsBadFlagsBeforeRunning) {
   const std::string arena = std::string(ANNEVO_SOURCE_DIR) + "/scenarios/epuck_arena.xml --steps 5 --quiet ";
   const std::string tmp = std::filesystem::temp_directory_path().string();
   const std::pair<std::string, std::string> cases[] = {
-      {arena + "--trace " + tmp, "--trace: is a folder"},
+      {arena + "--trace " + tmp, "--trace: is a directory"},
       {arena + "--trace /nonexistent/folder/trace.csv", "--trace: the folder /nonexistent/folder does not exist"},
       {arena + "--screenshot /nonexistent/folder/x.png", "--screenshot"},  // no folder, or no display
       {arena + "--seed -5", "--seed"},
@@ -225,7 +225,8 @@ TEST(Scenario, SwarmsimRejectsBadFlagsBeforeRunning) {
       {arena.substr(0, arena.find(" --steps")) + " --seconds 1e300 --quiet", "--seconds = \"1e300\": expected"},
       {arena + "--seed 18446744073709551616", "--seed"},
       {arena + "--no-such-flag", "--no-such-flag"},
-      {std::string(ANNEVO_SOURCE_DIR) + "/scenarios --quiet", "is a directory; expected an XML scenario file"},
+      {std::string(ANNEVO_SOURCE_DIR) + "/scenarios --quiet",
+       "is a directory, not a regular file; expected an XML scenario file"},
   };
   for (const auto& [args, needle] : cases) {
     int code = 0;

@@ -25,6 +25,7 @@
 
 #include "ann/nn_io.h"
 #include "annevo/error.h"
+#include "annevo/files.h"
 #include "annevo/number_text.h"
 #include "cli.h"
 #include "commands.h"
@@ -49,17 +50,15 @@ std::string rightAligned(const std::string& s, std::size_t width) {
   return s.size() >= width ? s : std::string(width - s.size(), ' ') + s;
 }
 
-void writeText(const std::string& path, const std::string& text) { ann::writeFileAtomically(path, text); }
+void writeText(const std::string& path, const std::string& text, const std::string& flag) {
+  annevo::writeFileAtomically(path, text, flag);
+}
 
-// Fails before any run if `path` (an output file) cannot be written: its
-// directory must exist.
+// Fails before any run if `path` (an output file) cannot be written
+// (docs/files.md): its folder must exist, and it must be a regular file or
+// nothing.
 void checkOutputPath(const std::string& path, const std::string& flag) {
-  if (path.empty()) return;
-  const std::filesystem::path parent = std::filesystem::absolute(path).parent_path();
-  std::error_code ec;
-  if (!std::filesystem::is_directory(parent, ec))
-    throw annevo::UserError(flag + ": directory " + parent.string() + " does not exist", path);
-  if (std::filesystem::is_directory(path, ec)) throw annevo::UserError(flag + ": is a directory", path);
+  if (!path.empty()) annevo::checkOutputFile(path, flag);
 }
 
 // Fails if the output file `path` is the input file `input` (the same file
@@ -168,10 +167,7 @@ void benchmark(const BenchmarkCommand& o) {
   const std::vector<tasks::BenchmarkJob> jobs{{b.task.get(), b.runConfig(threads), {}}};
   if (!cluster.root()) return distributed::serveRuns(cluster, jobs, threads);  // an MPI worker rank
   if (!o.winnersDir.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(o.winnersDir, ec);
-    if (ec || !std::filesystem::is_directory(o.winnersDir))
-      throw annevo::UserError("--save-winners: cannot create directory: " + ec.message(), o.winnersDir);
+    annevo::createOutputFolder(o.winnersDir, "--save-winners");
   }
 
   std::vector<tasks::RunResult> results;
@@ -228,7 +224,7 @@ void benchmark(const BenchmarkCommand& o) {
     if (!o.winnersDir.empty())
       j["winners"] =
           std::filesystem::proximate(o.winnersDir, std::filesystem::absolute(o.jsonOut).parent_path()).generic_string();
-    writeText(o.jsonOut, j.dump(2) + "\n");
+    writeText(o.jsonOut, j.dump(2) + "\n", "--json");
   }
 }
 
@@ -319,7 +315,8 @@ void experiment(const ExperimentCommand& o) {
                                              reused.active() ? std::optional<std::size_t>(reusedOf[r]) : std::nullopt);
     table[r] = std::move(done.cells);
     rowsDone[r] = std::move(done.json);
-    if (!o.jsonOut.empty()) writeText(o.jsonOut, tasks::experimentJson(ex, rowsDone, false, reused).dump(2) + "\n");
+    if (!o.jsonOut.empty())
+      writeText(o.jsonOut, tasks::experimentJson(ex, rowsDone, false, reused).dump(2) + "\n", "--json");
     if (printed < rows.size() && rowsDone[printed]) progress.clear();
     for (; printed < rows.size() && rowsDone[printed]; ++printed) printLine(table[printed]);
     std::cout.flush();
@@ -330,13 +327,14 @@ void experiment(const ExperimentCommand& o) {
     tasks::runBenchmarks(jobs, threads, progress.callback(), rowDone, ranks ? &*ranks : nullptr);  // rows: rowDone
   }
 
-  if (!o.jsonOut.empty()) writeText(o.jsonOut, tasks::experimentJson(ex, rowsDone, true, reused).dump(2) + "\n");
+  if (!o.jsonOut.empty())
+    writeText(o.jsonOut, tasks::experimentJson(ex, rowsDone, true, reused).dump(2) + "\n", "--json");
   if (!o.markdownOut.empty()) {
     std::string note;
     if (reused.active())
       note = std::to_string(reusedTotal) + " of the " + std::to_string(runsTotal) + " runs were copied from `" +
              std::filesystem::path(reused.file()).filename().string() + "` (`--reuse`).";
-    writeText(o.markdownOut, tasks::experimentMarkdown(ex, table, note));
+    writeText(o.markdownOut, tasks::experimentMarkdown(ex, table, note), "--markdown");
   }
 }
 
@@ -357,8 +355,10 @@ void registerEvoCommands(CLI::App& app) {
         "benchmark", "Run an algorithm N times on a task; print min, max, mean, median evaluations to solve");
     auto o = std::make_shared<BenchmarkCommand>(*sub);
     sub->add_option("--param", o->params, "Algorithm parameter NAME=VALUE (repeatable)");
-    sub->add_option("--json", o->jsonOut, "Write runs and summary as JSON to this file");
-    sub->add_option("--save-winners", o->winnersDir, "Write each solved run's winner as DIR/winner-seed-<seed>.dot");
+    sub->add_option("--json", o->jsonOut, "Write runs and summary as JSON to this file")->check(cli::fileName());
+    sub->add_option("--save-winners", o->winnersDir,
+                    "Write each solved run's winner as DIR/winner-seed-<seed>.dot (DIR's parent must exist)")
+        ->check(cli::fileName());
     sub->callback([o] { benchmark(*o); });
   }
 
@@ -367,12 +367,14 @@ void registerEvoCommands(CLI::App& app) {
     CLI::App* sub =
         app.add_subcommand("experiment", "Run an experiment file (a thesis table) and compare with the thesis");
     auto o = std::make_shared<ExperimentCommand>(*sub);
-    sub->add_option("file", o->file, "Experiment file (JSON, docs/experiments.md)")->required();
-    sub->add_option("--json", o->jsonOut, "Write every row's runs and summary as JSON to this file");
-    sub->add_option("--markdown", o->markdownOut, "Write the table as Markdown to this file");
+    sub->add_option("file", o->file, "Experiment file (JSON, docs/experiments.md)")->required()->check(cli::fileName());
+    sub->add_option("--json", o->jsonOut, "Write every row's runs and summary as JSON to this file")
+        ->check(cli::fileName());
+    sub->add_option("--markdown", o->markdownOut, "Write the table as Markdown to this file")->check(cli::fileName());
     sub->add_option("--reuse", o->reuseFile,
                     "Copy the runs an earlier --json output of this experiment already did (same settings and "
-                    "seeds), e.g. to go from 10 to 30 runs or to continue an interrupted experiment");
+                    "seeds), e.g. to go from 10 to 30 runs or to continue an interrupted experiment")
+        ->check(cli::fileName());
     sub->add_flag("--check", o->checkOnly, "Only check the file (keys, types, tasks, algorithms, parameters)");
     sub->callback([o] { experiment(*o); });
   }

@@ -5,7 +5,8 @@
 //   prune   thesis prune(): drop hidden neurons off every input->output path
 //   render  dot layout to PNG, SVG or laid-out dot (format from the extension)
 //   export  dependency-free C99 (PREFIX.h, PREFIX.c) for microcontrollers
-// Every output file is written atomically (temporary file, then rename).
+// Every output file is written atomically (temporary file, then rename) and
+// replaces only a regular file (docs/files.md).
 // Mistakes (unreadable file, bad number, wrong count, unknown extension) throw
 // annevo::UserError, which main() prints with exit code 2.
 #include <cstdio>
@@ -19,6 +20,8 @@
 #include "ann/nn_io.h"
 #include "ann/rtnn.h"
 #include "annevo/error.h"
+#include "annevo/files.h"
+#include "cli.h"
 #include "commands.h"
 
 namespace annevo::tool {
@@ -64,7 +67,7 @@ std::string formatOutputs(const std::vector<double>& out) {
 void addInfo(CLI::App& net) {
   auto* cmd = net.add_subcommand("info", "Print the neuron and link counts of a network as one JSON object");
   auto path = std::make_shared<std::string>();
-  cmd->add_option("NET", *path, "Network file (.dot, docs/dot-format.md)")->required();
+  cmd->add_option("NET", *path, "Network file (.dot, docs/dot-format.md)")->required()->check(cli::fileName());
   cmd->callback([path] {
     ann::NeuronNames names;
     const ann::RTNN rtnn = ann::NNInput::readFromFile(*path, &names);
@@ -86,7 +89,7 @@ void addStep(CLI::App& net) {
       "line (comma-separated, %.17g)");
   auto path = std::make_shared<std::string>();
   auto inputs = std::make_shared<std::vector<std::string>>();
-  cmd->add_option("NET", *path, "Network file (.dot)")->required();
+  cmd->add_option("NET", *path, "Network file (.dot)")->required()->check(cli::fileName());
   cmd->add_option("--input,-i", *inputs,
                   "Input vector of one timestep, comma-separated (as many values as the network has inputs); "
                   "repeat for more timesteps. Negative first value: --input=-1,2")
@@ -117,9 +120,10 @@ void addPrune(CLI::App& net) {
       "result; prints the counts as JSON");
   auto path = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
-  cmd->add_option("NET", *path, "Network file (.dot)")->required();
-  cmd->add_option("-o,--output", *out, "Pruned network file to write (.dot)")->required();
+  cmd->add_option("NET", *path, "Network file (.dot)")->required()->check(cli::fileName());
+  cmd->add_option("-o,--output", *out, "Pruned network file to write (.dot)")->required()->check(cli::fileName());
   cmd->callback([path, out] {
+    annevo::checkOutputFile(*out, "-o");  // before the work (docs/files.md)
     ann::NeuronNames names;
     ann::RTNN rtnn = ann::NNInput::readFromFile(*path, &names);
     const std::size_t removed = rtnn.prune();
@@ -137,14 +141,16 @@ void addRender(CLI::App& net) {
       "render", "Lay the network out with Graphviz dot and write a picture: OUT.png, OUT.svg, or OUT.dot (laid out)");
   auto path = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
-  cmd->add_option("NET", *path, "Network file (.dot)")->required();
+  cmd->add_option("NET", *path, "Network file (.dot)")->required()->check(cli::fileName());
   cmd->add_option("-o,--output", *out, "Picture to write; the extension (.png, .svg, .dot) picks the format")
-      ->required();
+      ->required()
+      ->check(cli::fileName());
   cmd->callback([path, out] {
     const auto format = ann::NNOutput::formatFromExtension(*out);
     if (!format)
       throw UserError("cannot tell the picture format from the file name (expected an extension .png, .svg or .dot)",
                       *out);
+    annevo::checkOutputFile(*out, "-o");  // before the layout (docs/files.md)
     ann::NeuronNames names;
     const ann::RTNN rtnn = ann::NNInput::readFromFile(*path, &names);
     ann::NNOutput::outputToFile(rtnn, *out, *format, /*layout=*/true, names);
@@ -160,7 +166,7 @@ void addExport(CLI::App& net) {
     std::string path, prefix, type = "double", timing = "latched", dir;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("NET", args->path, "Network file (.dot)")->required();
+  cmd->add_option("NET", args->path, "Network file (.dot)")->required()->check(cli::fileName());
   cmd->add_option("--prefix", args->prefix, "C identifier that prefixes every exported name and the file names")
       ->required();
   cmd->add_option("--type", args->type, "Number type: double (bit-identical to net step), float or q16")
@@ -168,7 +174,9 @@ void addExport(CLI::App& net) {
   cmd->add_option("--input-timing", args->timing,
                   "latched (as net step: neurons fed by an input see it one timestep later) or immediate")
       ->capture_default_str();
-  cmd->add_option("-o,--output", args->dir, "Existing folder to write PREFIX.h and PREFIX.c into")->required();
+  cmd->add_option("-o,--output", args->dir, "Existing folder to write PREFIX.h and PREFIX.c into")
+      ->required()
+      ->check(cli::fileName());
   cmd->callback([args] {
     ann::CExportOptions options;
     options.prefix = args->prefix;
