@@ -34,6 +34,7 @@
 #include <utility>
 #include <vector>
 
+#include "annevo/files.h"
 #include "ann/rtnn.h"
 
 struct Agraph_s;  // Graphviz cgraph graph (Agraph_t)
@@ -113,14 +114,10 @@ std::string formatExact(double value);
 // (also for NaN, infinities and values out of the range of a double).
 std::optional<double> parseFinite(std::string_view text);
 
-// Writes `bytes` to `path` atomically: a temporary file in the same directory,
-// flushed, then renamed over `path`. On failure the temporary file is removed,
-// `path` is untouched, and annevo::UserError names the file.
-void writeFileAtomically(const std::string& path, std::string_view bytes);
-// Writes several files (path, bytes) so that none is replaced before every one
-// is written: each goes to a temporary file beside its path, and only when all
-// are flushed are they renamed over their paths, in order. On failure every
-// temporary file is removed and annevo::UserError names the file.
-void writeFilesAtomically(std::span<const std::pair<std::string, std::string_view>> files);
+// The network library's outputs are written by the one atomic writer
+// (annevo/files.h, docs/files.md): temporary file, fsync, rename, and only
+// over a regular file or nothing.
+using annevo::writeFileAtomically;
+using annevo::writeFilesAtomically;
 
 }  // namespace ann

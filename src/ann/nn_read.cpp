@@ -541,7 +541,7 @@ RTNN buildNetwork(const RawGraph& raw, const std::string& file, NeuronNames* nam
   return net;
 }
 
-constexpr std::size_t kMaxFileBytes = std::size_t{256} << 20;
+constexpr std::size_t kMaxFileBytes = annevo::kMaxInputBytes;
 
 }  // namespace
 
@@ -564,21 +564,9 @@ RTNN NNInput::readFromString(std::string_view text, const std::string& name, Neu
 }
 
 RTNN NNInput::readFromFile(const std::string& path, NeuronNames* names) {
-  using annevo::UserError;
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) throw UserError(std::string("cannot open: ") + std::strerror(errno), path);
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(f, &std::fclose);
-  std::string text;
-  char buf[65536];
-  while (true) {
-    const std::size_t n = std::fread(buf, 1, sizeof buf, f);
-    text.append(buf, n);
-    if (text.size() > kMaxFileBytes)
-      throw UserError("file too large (more than " + std::to_string(kMaxFileBytes) + " bytes)", path);
-    if (n < sizeof buf) break;
-  }
-  if (std::ferror(f)) throw UserError(std::string("cannot read: ") + std::strerror(errno), path);
-  return readFromString(text, path, names);
+  // A regular file of at most kMaxFileBytes (docs/files.md).
+  return readFromString(annevo::readFile(path, "a Graphviz .dot network (docs/dot-format.md)", kMaxFileBytes), path,
+                        names);
 }
 
 }  // namespace ann

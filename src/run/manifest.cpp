@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "annevo/error.h"
+#include "annevo/files.h"
 #include "file_hash.h"
 
 namespace annevo::run {
@@ -25,35 +26,6 @@ std::string absolutePath(const std::string& path) {
   std::error_code ec;
   const fs::path p = fs::absolute(path, ec);
   return (ec ? fs::path(path) : p).lexically_normal().string();
-}
-
-// Writes `text` to `path` through PATH.tmp and a rename, only over a regular
-// file or nothing (a device, FIFO or folder at `path` is refused, never
-// replaced); no .tmp is left behind on failure.
-void writeWhole(const std::string& path, const std::string& text) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
-    throw UserError("is not a regular file; expected a path where the run manifest can be written", path);
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0644);
-  if (fd < 0) throw UserError(std::string("cannot write the run manifest: ") + std::strerror(errno), path);
-  std::size_t done = 0;
-  int err = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      err = errno;
-      break;
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::close(fd) != 0 && !err) err = errno;
-  if (!err && std::rename(tmp.c_str(), path.c_str()) != 0) err = errno;
-  if (err) {
-    ::unlink(tmp.c_str());
-    throw UserError(std::string("writing the run manifest failed: ") + std::strerror(err), path);
-  }
 }
 
 }  // namespace
@@ -93,7 +65,10 @@ void Manifest::write(const std::string& path, const std::string& ended) {
   if (ended != "running") j["end"] = utcNow();
   j["ended"] = ended;
   // Paths and arguments may hold any bytes; invalid UTF-8 becomes U+FFFD.
-  writeWhole(path, j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n");
+  // The one atomic writer (docs/files.md): a temporary file beside it, then a
+  // rename, only over a regular file or nothing; no temporary left on failure.
+  annevo::writeFileAtomically(path, j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n",
+                              "the run manifest");
 }
 
 std::string Manifest::version() { return ANNEVO_VERSION; }

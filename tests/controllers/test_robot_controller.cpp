@@ -95,6 +95,7 @@ TEST(RobotController, WatchesASavedNetworkWithEvolutionOff) {
   net.addLink(8, 9, 0.5);  // bias -> both wheels at half speed, forward
   net.addLink(8, 10, 0.5);
   ann::NNOutput::outputToFile(net, dir + "/net.dot", "dot");
+  std::filesystem::create_directory(dir + "/out");  // the run folder, made by the host (swarmsim --output)
   auto s = ctest::simulate(ctest::arena(), dir + "/out", 1, dir);
   auto& c = dynamic_cast<RobotController&>(ctest::addRobotController(*s, {{"evolve", "false"},
                                                                           {"network", dir + "/net.dot"},
