@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "annevo/error.h"
+#include "annevo/files.h"
 #include "distributed/dispatch.h"
 
 extern char** environ;
@@ -128,12 +129,7 @@ int runSeeds(int argc, const char* const* argv, const std::string& seedsText, co
   if (cluster.distributed() && workers > 1)
     throw annevo::UserError("--workers " + std::to_string(workers) +
                             ": in an MPI job every rank runs one seed at a time; expected no --workers (or 1)");
-  std::error_code ec;
-  if (cluster.root()) {
-    std::filesystem::create_directories(dir, ec);
-    if (ec || !std::filesystem::is_directory(dir, ec))
-      throw annevo::UserError("--output: cannot create the folder" + (ec ? ": " + ec.message() : ""), dir);
-  }
+  if (cluster.root()) annevo::createOutputFolder(dir, "--output");  // its parent must exist (docs/files.md)
   auto runOne = [&](const std::string& seedText) {
     const std::uint64_t seed = std::stoull(seedText);
     return std::to_string(waitFor(startSeed(argc, argv, seed, dir)));
