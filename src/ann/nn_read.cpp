@@ -7,6 +7,9 @@
 //     any message (error or warning) rejects the file with its line. Text
 //     after the first graph is parsed too, so a second graph is reported, and
 //     the scanner is reset so the next read starts clean.
+//     Then, from the text: a neuron declared twice, an edge end without a
+//     node statement of its own (checkStatements; lines starting with '#'
+//     were refused in step 1, so Graphviz's line numbers stay the file's).
 //  3. Copy names and attributes into plain structs, close the graph, then
 //     validate everything (types, counts, ids, activations, numbers, links
 //     R1-R3, neuron and link order) and build the RTNN in that order.
@@ -132,10 +135,11 @@ void rejectSubgraphEndpoints(std::string_view text, const std::string& file) {
       ++i;
       continue;
     }
-    if (c == '#' && lineStart) {  // preprocessor output line
-      while (i < n && text[i] != '\n') ++i;
-      continue;
-    }
+    if (c == '#' && lineStart)  // a C preprocessor line marker ("# 12 \"x.dot\"") would renumber lines
+      throw annevo::UserError(
+          "a line starting with '#': Graphviz reads it as a C preprocessor line marker, which changes the file "
+          "name and line numbers in its messages; expected no such lines (use // or /* */ comments)",
+          file, lineAt(text, i));
     lineStart = false;
     if (c == '/' && i + 1 < n && text[i + 1] == '/') {
       while (i < n && text[i] != '\n') ++i;
@@ -182,6 +186,147 @@ void rejectSubgraphEndpoints(std::string_view text, const std::string& file) {
     lastWasCloseBrace = c == '}';
     afterEdgeOp = false;
   }
+}
+
+// Step 2b, on text cgraph parsed without error: what cgraph merges or
+// accepts silently, found in the text itself (cgraph keeps no line numbers
+// for nodes). A neuron declared by two node statements is an error naming
+// both lines; an edge end without a node statement of its own is an error
+// even when a `node [type=...]` default would make it a neuron.
+struct DotToken {
+  enum class Kind { Id, EdgeOp, Punct } kind;
+  std::string text;  // an id without its quotes, or the punctuation character
+  int line;
+  bool quoted = false;
+};
+
+std::vector<DotToken> dotTokens(std::string_view text) {
+  std::vector<DotToken> out;
+  const std::size_t n = text.size();
+  int line = 1;
+  std::size_t i = 0;
+  while (i < n) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') {
+      ++line;
+      ++i;
+    } else if (std::isspace(c)) {
+      ++i;
+    } else if (c == '/' && i + 1 < n && text[i + 1] == '/') {
+      while (i < n && text[i] != '\n') ++i;
+    } else if (c == '/' && i + 1 < n && text[i + 1] == '*') {
+      const std::size_t end = std::min(text.find("*/", i + 2), n);
+      line += static_cast<int>(std::count(text.begin() + static_cast<std::ptrdiff_t>(i),
+                                          text.begin() + static_cast<std::ptrdiff_t>(end), '\n'));
+      i = std::min(end + 2, n);
+    } else if (c == '"') {
+      DotToken t{DotToken::Kind::Id, {}, line, true};
+      for (++i; i < n && text[i] != '"'; ++i) {
+        if (text[i] == '\\' && i + 1 < n && (text[i + 1] == '"' || text[i + 1] == '\n')) {
+          if (text[++i] == '"')
+            t.text += '"';
+          else
+            ++line;  // a continued line
+          continue;
+        }
+        if (text[i] == '\n') ++line;
+        t.text += text[i];
+      }
+      ++i;
+      out.push_back(std::move(t));
+    } else if (c == '<') {
+      DotToken t{DotToken::Kind::Id, {}, line, true};
+      for (int depth = 0; i < n; ++i) {
+        if (text[i] == '\n') ++line;
+        if (text[i] == '<') ++depth;
+        if (text[i] == '>' && --depth == 0) break;
+        t.text += text[i];
+      }
+      ++i;
+      out.push_back(std::move(t));
+    } else if (c == '-' && i + 1 < n && (text[i + 1] == '>' || text[i + 1] == '-')) {
+      out.push_back({DotToken::Kind::EdgeOp, "->", line});
+      i += 2;
+    } else if (idChar(c) || c == '-') {
+      const std::size_t start = i++;
+      while (i < n && idChar(static_cast<unsigned char>(text[i]))) ++i;
+      out.push_back({DotToken::Kind::Id, std::string(text.substr(start, i - start)), line});
+    } else {
+      out.push_back({DotToken::Kind::Punct, std::string(1, static_cast<char>(c)), line});
+      ++i;
+    }
+  }
+  return out;
+}
+
+void checkStatements(std::string_view text, const std::string& file) {
+  const std::vector<DotToken> t = dotTokens(text);
+  auto punct = [&](std::size_t k, char c) {
+    return k < t.size() && t[k].kind == DotToken::Kind::Punct && t[k].text[0] == c;
+  };
+  auto id = [&](std::size_t k) { return k < t.size() && t[k].kind == DotToken::Kind::Id; };
+  auto keyword = [&](std::size_t k, std::string_view word) {
+    if (!id(k) || t[k].quoted || t[k].text.size() != word.size()) return false;
+    for (std::size_t j = 0; j < word.size(); ++j)
+      if (std::tolower(static_cast<unsigned char>(t[k].text[j])) != word[j]) return false;
+    return true;
+  };
+  auto skipAttributes = [&](std::size_t k) {
+    while (punct(k, '[')) {
+      while (k < t.size() && !punct(k, ']')) ++k;
+      ++k;
+    }
+    return k;
+  };
+  auto skipPort = [&](std::size_t k) {
+    while (punct(k, ':') && id(k + 1)) k += 2;
+    return k;
+  };
+  struct End {
+    std::size_t token;
+    std::string link;
+  };
+  std::unordered_map<std::string, int> declared;  // neuron name -> line of its node statement
+  std::vector<End> ends;
+  std::size_t i = 0;
+  while (i < t.size() && !punct(i, '{')) ++i;  // [strict] digraph [NAME]
+  while (i < t.size()) {
+    if (keyword(i, "subgraph")) {
+      i += id(i + 1) && !punct(i + 1, '{') ? 2 : 1;
+    } else if (keyword(i, "graph") || keyword(i, "node") || keyword(i, "edge")) {
+      i = skipAttributes(i + 1);
+    } else if (id(i) && punct(i + 1, '=')) {
+      i += 3;  // NAME = VALUE
+    } else if (id(i)) {
+      std::size_t k = skipPort(i + 1);
+      if (k < t.size() && t[k].kind == DotToken::Kind::EdgeOp) {
+        std::vector<std::size_t> chain{i};
+        while (k < t.size() && t[k].kind == DotToken::Kind::EdgeOp && id(k + 1)) {
+          chain.push_back(k + 1);
+          k = skipPort(k + 2);
+        }
+        for (std::size_t j = 0; j + 1 < chain.size(); ++j) {
+          const std::string link = "link " + printable(t[chain[j]].text) + " -> " + printable(t[chain[j + 1]].text);
+          ends.push_back({chain[j], link});
+          ends.push_back({chain[j + 1], link});
+        }
+      } else if (auto [it, fresh] = declared.emplace(t[i].text, t[i].line); !fresh) {
+        throw annevo::UserError("neuron '" + printable(t[i].text) + "' is declared twice (lines " +
+                                    std::to_string(it->second) + " and " + std::to_string(t[i].line) +
+                                    "); expected one node statement per neuron",
+                                file, t[i].line);
+      }
+      i = skipAttributes(k);
+    } else {
+      ++i;
+    }
+  }
+  for (const End& e : ends)
+    if (!declared.count(t[e.token].text))
+      throw annevo::UserError(e.link + ": neuron '" + printable(t[e.token].text) +
+                                  "' is not declared (expected a node statement of its own; a node [type=...] "
+                                  "default declares no neuron)",
+                              file, t[e.token].line);
 }
 
 // A memory channel for agread: hands the text to cgraph's scanner line by
@@ -290,6 +435,16 @@ std::string numberProblem(const std::string& text) {
   std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char ch) { return std::tolower(ch); });
   if (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos)
     return "is not finite (NaN and infinities are not allowed)";
+  // A number beyond a double: too small (it would be read as 0) or too large.
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (!text.empty() && end == text.c_str() + text.size() && errno == ERANGE) {
+    if (std::abs(v) < 1.0)
+      return "underflows: it is too small for a double and would be read as 0 (the smallest is about 4.9e-324; "
+             "write 0 for zero)";
+    return "is too large for a double (at most about 1.8e308)";
+  }
   return "is not a number (expected a decimal like -0.25 or 1e-05, or a hex float like 0x1.8p-1)";
 }
 
@@ -340,6 +495,11 @@ RTNN buildNetwork(const RawGraph& raw, const std::string& file, NeuronNames* nam
       throw UserError(who + " has no type (expected type=input, output or hidden)", file);
     }
     auto id = parseCount(rn.name, INT_MAX - 1);
+    if (!id && !rn.name.empty() &&
+        std::all_of(rn.name.begin(), rn.name.end(), [](unsigned char ch) { return std::isdigit(ch); }))
+      throw UserError(who + ": neuron id " + printable(rn.name) + " is too large (ids go up to " +
+                          std::to_string(INT_MAX - 1) + ", so that the next id, one above the largest, fits an int)",
+                      file);
     if (!id) throw UserError(who + ": node names are neuron ids and must be non-negative integers", file);
     const int nid = static_cast<int>(*id);
     if (auto [it, fresh] = nameOfId.emplace(nid, rn.name); !fresh)
@@ -560,6 +720,7 @@ RTNN NNInput::readFromString(std::string_view text, const std::string& name, Neu
     throw UserError("binary data (a NUL byte; expected a Graphviz .dot text file)", name, lineAt(text, nul));
   rejectSubgraphEndpoints(text, name);
   const RawGraph raw = parseGraph(text, name);
+  if (raw.format) checkStatements(text, name);  // (without, buildNetwork says it is no annevo network)
   return buildNetwork(raw, name, names);
 }
 

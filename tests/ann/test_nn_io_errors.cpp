@@ -132,6 +132,15 @@ TEST(NnInputErrors, IdsMustBeIntegersUniqueAndInTheirRange) {
   expectRejected(kHeader + kNeurons + "  \"-4\" [type=hidden, activation=tanh];\n}\n", {"neuron '-4'"});
   expectRejected(kHeader + kNeurons + "  4.5 [type=hidden, activation=tanh];\n}\n", {"neuron '4.5'"});
   expectRejected(kHeader + kNeurons + "  03 [type=hidden, activation=tanh];\n}\n", {"neuron id 3 appears twice"});
+  // The largest id is 2147483646: 2147483647 is too large, with that reason.
+  expectRejected(kHeader + kNeurons + "  2147483647 [type=hidden, activation=tanh];\n}\n",
+                 {"neuron id 2147483647 is too large (ids go up to 2147483646"});
+  expectRejected(kHeader + kNeurons + "  99999999999999999999 [type=hidden, activation=tanh];\n}\n", {"too large"});
+  EXPECT_EQ(NNInput::readFromString(kHeader + kNeurons + "  2147483646 [type=hidden, activation=tanh];\n" + kLinks +
+                                        "  2147483646 -> 2 [w=1];\n}\n",
+                                    "ok.dot")
+                .hiddencount(),
+            2u);
   expectRejected(kHeader + "  0 [type=input]; 5 [type=input]; 2 [type=output, activation=linear];\n}\n",
                  {"input neuron 5", "input ids must be 0..1"});
   expectRejected(kHeader + "  0 [type=input]; 1 [type=input]; 7 [type=output, activation=linear];\n}\n",
@@ -139,6 +148,38 @@ TEST(NnInputErrors, IdsMustBeIntegersUniqueAndInTheirRange) {
   expectRejected(kHeader + "  0 [type=input]; 2 [type=hidden, activation=linear]; 1 [type=input];"
                            " 3 [type=output, activation=linear];\n}\n",
                  {"hidden neuron 2", "ids 0..2 belong to the input and output neurons"});
+}
+
+// What Graphviz merges or accepts silently is refused with its lines.
+TEST(NnInputErrors, ANeuronDeclaredTwiceNamesBothLines) {
+  EXPECT_EQ(expectRejected(kHeader + kNeurons + "  3 [activation=linear];\n" + kLinks + "}\n",
+                           {"neuron '3' is declared twice (lines 5 and 6)"}),
+            6);
+  EXPECT_EQ(expectRejected(kHeader + kNeurons + "  subgraph s {\n    \"2\";\n  }\n" + kLinks + "}\n",
+                           {"neuron '2' is declared twice (lines 4 and 7)"}),
+            7);
+}
+
+TEST(NnInputErrors, ADefaultDeclaresNoNeuron) {
+  const std::string text =
+      "digraph {\n  annevo_format=1; incount=2; outcount=1;\n  0 [type=input]; 1 [type=input];\n"
+      "  2 [type=output, activation=sigmoid];\n  node [type=hidden, activation=tanh];\n"
+      "  0 -> 5 [w=1];\n  5 -> 2 [w=1];\n}\n";
+  EXPECT_EQ(expectRejected(text, {"link 0 -> 5: neuron '5' is not declared", "default declares no neuron"}), 6);
+  // Declared after its edges is declared.
+  EXPECT_EQ(NNInput::readFromString(kHeader + kLinks + kNeurons + "}\n", "ok.dot").linkcount(), 3u);
+}
+
+TEST(NnInputErrors, LineMarkersAreRefusedSoLinesStayTheFiles) {
+  // Graphviz would report the syntax error below as other.dot:100.
+  EXPECT_EQ(expectRejected(kHeader + kNeurons + "# 99 \"other.dot\"\n  0 -> ;\n}\n",
+                           {"a line starting with '#'", "preprocessor line marker"}),
+            6);
+  // '#' inside strings and comments is fine.
+  EXPECT_EQ(NNInput::readFromString(
+                kHeader + kNeurons + "  // # not a marker\n  0 -> 3 [w=1.5, color=\"#ff0000\"];\n}\n", "ok.dot")
+                .linkcount(),
+            1u);
 }
 
 TEST(NnInputErrors, LinksMustRespectR1R2R3) {
@@ -154,7 +195,8 @@ TEST(NnInputErrors, SubgraphEndpointsAreRejectedWithTheirLine) {
   EXPECT_EQ(expectRejected(kHeader + kNeurons + "\n  3 -> {2} [w=1];\n}\n", {"subgraph endpoint"}), 7);
   expectRejected(kHeader + kNeurons + "  3 -> subgraph s { 2 } [w=1];\n}\n", {"subgraph endpoint"});
   // Braces and arrows inside strings and comments are not edges.
-  EXPECT_EQ(NNInput::readFromString(kHeader + kNeurons + "  // {0 1} -> 3\n  3 [label=\"} -> {\"];\n" + kLinks + "}\n",
+  EXPECT_EQ(NNInput::readFromString(kHeader + kNeurons + "  // {0 1} -> 3\n  0 -> 3 [w=1.5, label=\"} -> {\"];\n" +
+                                        "  1 -> 3 [w=-2];\n  3 -> 2 [w=0.25];\n}\n",
                                     "ok.dot")
                 .linkcount(),
             3u);
@@ -166,7 +208,10 @@ TEST(NnInputErrors, WeightsAndThresholdsMustBeFiniteNumbers) {
   expectRejected(kHeader + kNeurons + "  0 -> 3 [w=\"1.5x\"];\n}\n", {"'1.5x'", "not a number"});
   for (const char* nonFinite : {"nan", "NaN", "inf", "-inf", "infinity"})
     expectRejected(kHeader + kNeurons + "  0 -> 3 [w=\"" + nonFinite + "\"];\n}\n", {"link 0 -> 3", "not finite"});
-  expectRejected(kHeader + kNeurons + "  0 -> 3 [w=\"1e999\"];\n}\n", {"'1e999'"});
+  expectRejected(kHeader + kNeurons + "  0 -> 3 [w=\"1e999\"];\n}\n", {"'1e999'", "too large for a double"});
+  expectRejected(kHeader + kNeurons + "  0 -> 3 [w=\"1e-400\"];\n}\n", {"'1e-400'", "underflows", "read as 0"});
+  expectRejected(kHeader + kNeurons + "  0 -> 3 [w=\"-0x1p-1100\"];\n}\n", {"underflows"});
+  EXPECT_EQ(NNInput::readFromString(kHeader + kNeurons + "  0 -> 3 [w=\"5e-324\"];\n}\n", "ok.dot").linkcount(), 1u);
   expectRejected(kHeader + "  0 [type=input]; 1 [type=input]; 2 [type=output, activation=linear, theta=nan];\n}\n",
                  {"neuron '2'", "theta 'nan'", "not finite"});
   expectRejected(kHeader + "  0 [type=input]; 1 [type=input]; 2 [type=output, activation=linear, theta=x];\n}\n",

@@ -110,17 +110,20 @@ TEST(NnNames, InputsAndOutputsKeepTheirOrderInEveryLayout) {
 
 TEST(NnNames, BadNamesAndLayoutEdgesAreUserErrors) {
   const std::string head = "digraph { annevo_format=1; incount=2; outcount=1;\n";
-  const std::string nodes =
-      "  0 [type=input]; 1 [type=input]; 2 [type=output, activation=linear];\n"
-      "  3 [type=hidden, activation=tanh];\n";
+  // The neurons, with extra attributes for neurons 0, 1 and 3 (one node statement each).
+  auto neurons = [](const std::string& a0, const std::string& a1, const std::string& a3) {
+    return "  0 [type=input" + a0 + "]; 1 [type=input" + a1 + "]; 2 [type=output, activation=linear];\n" +
+           "  3 [type=hidden, activation=tanh" + a3 + "];\n";
+  };
+  const std::string nodes = neurons("", "", "");
   struct Case {
     std::string body, expected;
   };
   const std::vector<Case> cases = {
-      {"  3 [name=h];\n", "hidden neuron 3: name='h' (names are for inputs and outputs"},
-      {"  0 [name=a]; 1 [name=a];\n", "name 'a' is also the name of neuron 0"},
-      {"  0 [name=\"a\\\\b\"];\n", "holds a '\"' or '\\'"},
-      {"  0 [name=\"" + std::string(65, 'n') + "\"];\n", "longer than 64 bytes"},
+      {neurons("", "", ", name=h"), "hidden neuron 3: name='h' (names are for inputs and outputs"},
+      {neurons(", name=a", ", name=a", ""), "name 'a' is also the name of neuron 0"},
+      {neurons(", name=\"a\\\\b\"", "", ""), "holds a '\"' or '\\'"},
+      {neurons(", name=\"" + std::string(65, 'n') + "\"", "", ""), "longer than 64 bytes"},
       {"  1 -> 3 [annevo_layout=order];\n", "layout edge 1 -> 3 must join two inputs or two outputs"},
       {"  1 -> 0 [annevo_layout=order, w=1];\n", "layout edge 1 -> 0 has a weight w"},
       {"  1 -> 0 [annevo_layout=sideways];\n", "annevo_layout='sideways' (expected \"order\")"},
@@ -128,7 +131,9 @@ TEST(NnNames, BadNamesAndLayoutEdgesAreUserErrors) {
   };
   for (const Case& c : cases) {
     try {
-      NNInput::readFromString(head + nodes + c.body + "}\n", "bad.dot");
+      // A case that declares the neurons itself replaces `nodes`.
+      const bool declares = c.body.find("type=input") != std::string::npos;
+      NNInput::readFromString(head + (declares ? "" : nodes) + c.body + "}\n", "bad.dot");
       ADD_FAILURE() << "accepted: " << c.body;
     } catch (const annevo::UserError& e) {
       EXPECT_NE(std::string(e.what()).find(c.expected), std::string::npos) << e.what();

@@ -178,6 +178,28 @@ TEST(HostileFiles, ExperimentFilesNameDuplicateKeysHugeNumbersAndEscapes) {
   EXPECT_EQ(name.output.find('\x1b'), std::string::npos);
 }
 
+TEST(HostileFiles, NetworksAreReadOnlyFromRegularFilesAndWrittenOnlyOverThem) {
+  Folder dir;
+  const std::string net = std::string(ANNEVO_SOURCE_DIR) + "/examples/nets/xor.dot";
+  ASSERT_EQ(::mkfifo(dir.file("net.dot").c_str(), 0644), 0);
+  EXPECT_EXIT2_WITH(runAnnevo("net info " + dir.file("net.dot")),
+                    dir.file("net.dot") +
+                        ": is a FIFO (named pipe), not a regular file; expected a Graphviz .dot "
+                        "network");
+  EXPECT_EXIT2_WITH(runAnnevo("net info " + dir.path()), "is a directory, not a regular file");
+  EXPECT_EXIT2_WITH(runAnnevo("net info /dev/zero"), "/dev/zero: is a character device");
+  EXPECT_EXIT2_WITH(runAnnevo("net prune " + net + " -o " + dir.file("net.dot")), "-o: is a FIFO");
+  EXPECT_EXIT2_WITH(runAnnevo("net prune " + net + " -o " + dir.file("no/pruned.dot")), "does not exist");
+  EXPECT_EXIT2_WITH(runAnnevo("net prune " + net + " -o ''"), "empty name");
+  const std::string full = dir.file("full.png");
+  if (::mknod(full.c_str(), S_IFCHR | 0666, makedev(1, 7)) != 0)
+    GTEST_SKIP() << "mknod not permitted: " << std::strerror(errno);
+  EXPECT_EXIT2_WITH(runAnnevo("net render " + net + " -o " + full), full + ": -o: is a character device");
+  EXPECT_EXIT2_WITH(runAnnevo("net prune " + net + " -o " + full), "-o: is a character device");
+  EXPECT_TRUE(isCharDevice(full));
+  EXPECT_EQ(namesIn(dir.path()), (std::vector<std::string>{"full.png", "net.dot"}));
+}
+
 TEST(HostileFiles, NumericFlagsHaveFiniteRanges) {
   Folder dir;
   std::ofstream(dir.file("quick.json")) << kQuick;
