@@ -22,7 +22,7 @@ using nlohmann::json;
 using test_util::readFile;
 using test_util::Result;
 
-Result annevo(const std::string& args) {
+Result runAnnevo(const std::string& args) {
   return test_util::runShell(std::string(ANNEVO_BINARY_DIR) + "/src/tools/annevo " + args);
 }
 
@@ -32,7 +32,7 @@ fs::path scratch(const std::string& name) { return test_util::scratchDir("annevo
 TEST(EvoCli, RandomSearchSolvesSinglePoleWithVelocitiesInEveryRun) {
   const fs::path dir = scratch("spv");
   const Result r =
-      annevo("benchmark --task spv --algorithm random-search --runs 10 --json " + (dir / "out.json").string());
+      runAnnevo("benchmark --task spv --algorithm random-search --runs 10 --json " + (dir / "out.json").string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("solved 10/10"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("min "), std::string::npos) << r.output;
@@ -59,7 +59,7 @@ TEST(EvoCli, RandomSearchSolvesSinglePoleWithVelocitiesInEveryRun) {
 
 TEST(EvoCli, DoublePoleWithoutVelocitiesRunsToTheCap) {
   const fs::path dir = scratch("dpnv");
-  const Result r = annevo("benchmark --task dpnv --algorithm random-search --runs 2 --max-evaluations 300 --json " +
+  const Result r = runAnnevo("benchmark --task dpnv --algorithm random-search --runs 2 --max-evaluations 300 --json " +
                           (dir / "out.json").string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("solved 0/2"), std::string::npos) << r.output;
@@ -71,7 +71,7 @@ TEST(EvoCli, DoublePoleWithoutVelocitiesRunsToTheCap) {
 TEST(EvoCli, ResultsAreTheSameOnOneAndOnTwoThreads) {
   const fs::path dir = scratch("threads");
   for (const char* t : {"1", "2"}) {
-    const Result r = annevo(std::string("benchmark --task spv --algorithm random-search --runs 6 --seed 5 --threads ") +
+    const Result r = runAnnevo(std::string("benchmark --task spv --algorithm random-search --runs 6 --seed 5 --threads ") +
                             t + " --param PopulationSize=20 --json " + (dir / (std::string(t) + ".json")).string());
     ASSERT_EQ(r.exitCode, 0) << r.output;
   }
@@ -87,7 +87,7 @@ TEST(EvoCli, ResultsAreTheSameOnOneAndOnTwoThreads) {
   EXPECT_EQ(one, two);
   // And a single long run evaluating its batches on two threads.
   for (const char* t : {"1", "2"}) {
-    ASSERT_EQ(annevo(std::string("benchmark --task dpv --algorithm random-search --runs 1 --max-evaluations 3000 "
+    ASSERT_EQ(runAnnevo(std::string("benchmark --task dpv --algorithm random-search --runs 1 --max-evaluations 3000 "
                                  "--threads ") +
                      t + " --json " + (dir / (std::string("single") + t + ".json")).string())
                   .exitCode,
@@ -101,7 +101,7 @@ TEST(EvoCli, ResultsAreTheSameOnOneAndOnTwoThreads) {
 TEST(EvoCli, NetStepsReachTheTaskAndAreChecked) {
   const fs::path dir = scratch("netsteps");
   for (const char* n : {"1", "3"}) {
-    const Result r = annevo(std::string("benchmark --task dpv --algorithm random-search --runs 2 --seed 2 "
+    const Result r = runAnnevo(std::string("benchmark --task dpv --algorithm random-search --runs 2 --seed 2 "
                                         "--max-evaluations 300 --input-timing latched --net-steps ") +
                             n + " --json " + (dir / (std::string(n) + ".json")).string());
     ASSERT_EQ(r.exitCode, 0) << r.output;
@@ -110,7 +110,7 @@ TEST(EvoCli, NetStepsReachTheTaskAndAreChecked) {
   EXPECT_EQ(three["net_steps"], 3);
   EXPECT_EQ(one["net_steps"], 1);
   EXPECT_NE(one["runs"], three["runs"]);  // the same networks behave differently with more steps
-  const Result bad = annevo("benchmark --task dpnv --algorithm random-search --runs 1 --net-steps 0");
+  const Result bad = runAnnevo("benchmark --task dpnv --algorithm random-search --runs 1 --net-steps 0");
   EXPECT_NE(bad.exitCode, 0);
   EXPECT_NE(bad.output.find("--net-steps = \"0\": expected an integer in [1, 100]"), std::string::npos) << bad.output;
 }
@@ -121,7 +121,7 @@ TEST(EvoCli, InputTimingReachesTheTaskAndIsChecked) {
   const fs::path dir = scratch("inputtiming");
   for (const char* t : {"", "latched"}) {
     const std::string name = *t ? t : "default";
-    const Result r = annevo(std::string("benchmark --task dpv --algorithm random-search --runs 2 --seed 2 "
+    const Result r = runAnnevo(std::string("benchmark --task dpv --algorithm random-search --runs 2 --seed 2 "
                                         "--max-evaluations 300 ") +
                             (*t ? std::string("--input-timing ") + t + " " : std::string()) + "--json " +
                             (dir / (name + ".json")).string());
@@ -131,13 +131,13 @@ TEST(EvoCli, InputTimingReachesTheTaskAndIsChecked) {
   EXPECT_EQ(def["input_timing"], "immediate");
   EXPECT_EQ(latched["input_timing"], "latched");
   EXPECT_NE(def["runs"], latched["runs"]);
-  const Result bad = annevo("benchmark --task dpnv --algorithm random-search --runs 1 --input-timing soon");
+  const Result bad = runAnnevo("benchmark --task dpnv --algorithm random-search --runs 1 --input-timing soon");
   EXPECT_NE(bad.exitCode, 0);
   EXPECT_NE(bad.output.find("input-timing"), std::string::npos) << bad.output;
 }
 
 TEST(EvoCli, GruauFitnessReportsGeneralization) {
-  const Result r = annevo("benchmark --task spv --algorithm random-search --runs 2 --fitness gruau");
+  const Result r = runAnnevo("benchmark --task spv --algorithm random-search --runs 2 --fitness gruau");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("generalization"), std::string::npos) << r.output;
 }
@@ -147,7 +147,7 @@ TEST(EvoCli, GruauFitnessReportsGeneralization) {
 TEST(EvoCli, MinGeneralizationIsTheSolvedThreshold) {
   const fs::path dir = scratch("mingen");
   for (const char* n : {"0", "400"}) {
-    const Result r = annevo(std::string("benchmark --task spv --algorithm random-search --runs 4 --fitness gruau "
+    const Result r = runAnnevo(std::string("benchmark --task spv --algorithm random-search --runs 4 --fitness gruau "
                                         "--max-evaluations 3000 --min-generalization ") +
                             n + " --json " + (dir / (std::string(n) + ".json")).string());
     ASSERT_EQ(r.exitCode, 0) << r.output;
@@ -164,7 +164,7 @@ TEST(EvoCli, MinGeneralizationIsTheSolvedThreshold) {
   EXPECT_GT(solvedNone, 0);
   EXPECT_NE(none["runs"], many["runs"]);
   const Result bad =
-      annevo("benchmark --task spv --algorithm random-search --runs 1 --fitness gruau --min-generalization 700");
+      runAnnevo("benchmark --task spv --algorithm random-search --runs 1 --fitness gruau --min-generalization 700");
   EXPECT_NE(bad.exitCode, 0);
   EXPECT_NE(bad.output.find("--min-generalization = \"700\": expected an integer in [0, 625]"), std::string::npos)
       << bad.output;
@@ -172,7 +172,7 @@ TEST(EvoCli, MinGeneralizationIsTheSolvedThreshold) {
 
 TEST(EvoCli, SavedWinnersAreNetworksThatReadBack) {
   const fs::path dir = scratch("winners");
-  const Result r = annevo("benchmark --task spv --algorithm random-search --runs 3 --save-winners " +
+  const Result r = runAnnevo("benchmark --task spv --algorithm random-search --runs 3 --save-winners " +
                           (dir / "nets").string() + " --json " + (dir / "out.json").string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const json j = json::parse(readFile(dir / "out.json"));
@@ -214,22 +214,22 @@ TEST(EvoCli, BadFlagsAndParametersAreRejectedWithAMessage) {
       {"benchmark --algorithm random-search", "--task"},
   };
   for (const auto& [args, needle] : cases) {
-    const Result r = annevo(args);
+    const Result r = runAnnevo(args);
     EXPECT_EQ(r.exitCode, 2) << args << "\n" << r.output;  // a user's mistake, whoever finds it
     EXPECT_NE(r.output.find(needle), std::string::npos) << args << "\n" << r.output;
   }
   // Nothing half-written for a rejected run.
-  EXPECT_NE(annevo(base + "--param NoSuch=1 --json " + (dir / "x.json").string()).exitCode, 0);
+  EXPECT_NE(runAnnevo(base + "--param NoSuch=1 --json " + (dir / "x.json").string()).exitCode, 0);
   EXPECT_FALSE(fs::exists(dir / "x.json"));
 }
 
 TEST(EvoCli, AlgorithmsListsEveryParameter) {
-  const Result text = annevo("algorithms");
+  const Result text = runAnnevo("algorithms");
   ASSERT_EQ(text.exitCode, 0) << text.output;
   EXPECT_NE(text.output.find("random-search"), std::string::npos);
   EXPECT_NE(text.output.find("WeightRange"), std::string::npos);
 
-  const Result r = annevo("algorithms --json");
+  const Result r = runAnnevo("algorithms --json");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const json j = json::parse(r.output);
   ASSERT_TRUE(j.is_array());
@@ -275,7 +275,7 @@ const char* kExperiment = R"({
 TEST(EvoCli, ExperimentPrintsOneLinePerRowBesideTheReference) {
   const fs::path dir = scratch("experiment");
   std::ofstream(dir / "exp.json") << kExperiment;
-  const Result r = annevo("experiment " + (dir / "exp.json").string() + " --markdown " + (dir / "t.md").string() +
+  const Result r = runAnnevo("experiment " + (dir / "exp.json").string() + " --markdown " + (dir / "t.md").string() +
                           " --json " + (dir / "t.json").string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("Random search, weight range"), std::string::npos) << r.output;
@@ -297,7 +297,7 @@ TEST(EvoCli, ExperimentPrintsOneLinePerRowBesideTheReference) {
   EXPECT_EQ(j["rows"][1]["setting"]["params"]["PopulationSize"], "20");
 
   // --runs overrides the file.
-  const Result one = annevo("experiment " + (dir / "exp.json").string() + " --runs 1");
+  const Result one = runAnnevo("experiment " + (dir / "exp.json").string() + " --runs 1");
   ASSERT_EQ(one.exitCode, 0) << one.output;
   EXPECT_NE(one.output.find("1/1"), std::string::npos) << one.output;
 }
@@ -310,11 +310,11 @@ TEST(EvoCli, ExperimentReuseCopiesEarlierRunsAndGivesTheSameTable) {
   const fs::path dir = scratch("reuse");
   std::ofstream(dir / "exp.json") << kExperiment;
   const std::string exp = (dir / "exp.json").string();
-  ASSERT_EQ(annevo("experiment " + exp + " --runs 2 --json " + (dir / "two.json").string()).exitCode, 0);
-  const Result scratchRun = annevo("experiment " + exp + " --runs 5 --json " + (dir / "five.json").string() +
+  ASSERT_EQ(runAnnevo("experiment " + exp + " --runs 2 --json " + (dir / "two.json").string()).exitCode, 0);
+  const Result scratchRun = runAnnevo("experiment " + exp + " --runs 5 --json " + (dir / "five.json").string() +
                                    " --markdown " + (dir / "five.md").string());
   ASSERT_EQ(scratchRun.exitCode, 0) << scratchRun.output;
-  const Result resumed = annevo("experiment " + exp + " --runs 5 --reuse " + (dir / "two.json").string() + " --json " +
+  const Result resumed = runAnnevo("experiment " + exp + " --runs 5 --reuse " + (dir / "two.json").string() + " --json " +
                                 (dir / "resumed.json").string() + " --markdown " + (dir / "resumed.md").string());
   ASSERT_EQ(resumed.exitCode, 0) << resumed.output;
   EXPECT_NE(resumed.output.find("--reuse: 4 of 10 runs copied from"), std::string::npos) << resumed.output;
@@ -333,7 +333,7 @@ TEST(EvoCli, ExperimentReuseCopiesEarlierRunsAndGivesTheSameTable) {
     std::string text = kExperiment;
     text.replace(text.find(from), from.size(), to);
     std::ofstream(dir / name) << text;
-    return annevo("experiment " + (dir / name).string() + " --runs " + std::to_string(runs) + " --reuse " +
+    return runAnnevo("experiment " + (dir / name).string() + " --runs " + std::to_string(runs) + " --reuse " +
                   (dir / "five.json").string());
   };
   const Result other = variant("capped.json", "5000", "6000", 3);
@@ -344,11 +344,11 @@ TEST(EvoCli, ExperimentReuseCopiesEarlierRunsAndGivesTheSameTable) {
   EXPECT_NE(none.output.find("--reuse: 0 of 2 runs copied"), std::string::npos) << none.output;
 
   // Writing over the experiment file or the --reuse file is refused before any run.
-  const Result overInput = annevo("experiment " + exp + " --json " + exp);
+  const Result overInput = runAnnevo("experiment " + exp + " --json " + exp);
   EXPECT_NE(overInput.exitCode, 0);
   EXPECT_NE(overInput.output.find("--json would overwrite the experiment file"), std::string::npos) << overInput.output;
   const std::string fivePath = (dir / "five.json").string(), fiveBefore = readFile(fivePath);
-  const Result overReuse = annevo("experiment " + exp + " --reuse " + fivePath + " --json " + fivePath);
+  const Result overReuse = runAnnevo("experiment " + exp + " --reuse " + fivePath + " --json " + fivePath);
   EXPECT_NE(overReuse.exitCode, 0);
   EXPECT_NE(overReuse.output.find("--json would overwrite the --reuse file"), std::string::npos) << overReuse.output;
   EXPECT_EQ(readFile(exp), kExperiment);
@@ -356,12 +356,12 @@ TEST(EvoCli, ExperimentReuseCopiesEarlierRunsAndGivesTheSameTable) {
 
   // A file that is not an experiment's output is rejected, naming it.
   std::ofstream(dir / "bad.json") << "{\"rows\": [{\"setting\": {}, \"runs\": []}]}";
-  const Result bad = annevo("experiment " + exp + " --reuse " + (dir / "bad.json").string());
+  const Result bad = runAnnevo("experiment " + exp + " --reuse " + (dir / "bad.json").string());
   EXPECT_NE(bad.exitCode, 0);
   EXPECT_NE(bad.output.find("bad.json"), std::string::npos) << bad.output;
   EXPECT_NE(bad.output.find("max_evaluations"), std::string::npos) << bad.output;
   std::ofstream(dir / "broken.json") << "{\n  \"rows\": [\n";
-  const Result broken = annevo("experiment " + exp + " --reuse " + (dir / "broken.json").string());
+  const Result broken = runAnnevo("experiment " + exp + " --reuse " + (dir / "broken.json").string());
   EXPECT_NE(broken.exitCode, 0);
   EXPECT_NE(broken.output.find("broken.json"), std::string::npos) << broken.output;
 }
@@ -369,7 +369,7 @@ TEST(EvoCli, ExperimentReuseCopiesEarlierRunsAndGivesTheSameTable) {
 TEST(EvoCli, ExperimentCheckValidatesWithoutRunning) {
   const fs::path dir = scratch("check");
   std::ofstream(dir / "exp.json") << kExperiment;
-  const Result r = annevo("experiment --check " + (dir / "exp.json").string());
+  const Result r = runAnnevo("experiment --check " + (dir / "exp.json").string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("2 rows OK"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("solved"), std::string::npos) << r.output;
@@ -380,7 +380,7 @@ TEST(EvoCli, EveryShippedExperimentFileIsValid) {
   for (const fs::directory_entry& e : fs::directory_iterator(fs::path(ANNEVO_SOURCE_DIR) / "experiments")) {
     if (e.path().extension() != ".json") continue;
     ++files;
-    const Result r = annevo("experiment --check " + e.path().string());
+    const Result r = runAnnevo("experiment --check " + e.path().string());
     EXPECT_EQ(r.exitCode, 0) << r.output;
   }
   EXPECT_GE(files, 1u);
@@ -408,12 +408,12 @@ TEST(EvoCli, MalformedExperimentFilesAreRejectedNamingTheFile) {
   for (const auto& [text, needle] : cases) {
     const fs::path file = dir / ("bad" + std::to_string(k++) + ".json");
     std::ofstream(file) << text;
-    const Result r = annevo("experiment " + file.string());
+    const Result r = runAnnevo("experiment " + file.string());
     EXPECT_EQ(r.exitCode, 2) << text << "\n" << r.output;
     EXPECT_NE(r.output.find(file.string()), std::string::npos) << r.output;
     EXPECT_NE(r.output.find(needle), std::string::npos) << text << "\n" << r.output;
   }
-  const Result missing = annevo("experiment " + (dir / "none.json").string());
+  const Result missing = runAnnevo("experiment " + (dir / "none.json").string());
   EXPECT_EQ(missing.exitCode, 2);
   EXPECT_NE(missing.output.find("cannot open"), std::string::npos) << missing.output;
 }
@@ -429,10 +429,10 @@ TEST(EvoCli, ExperimentReuseChecksTheFileAndRecordsItsHash) {
   std::ofstream(dir / "exp.json") << kExperiment;
   const std::string exp = (dir / "exp.json").string();
   const fs::path earlier = dir / "earlier.json";
-  ASSERT_EQ(annevo("experiment " + exp + " --runs 3 --json " + earlier.string()).exitCode, 0);
+  ASSERT_EQ(runAnnevo("experiment " + exp + " --runs 3 --json " + earlier.string()).exitCode, 0);
   const json good = json::parse(readFile(earlier));
 
-  const Result ok = annevo("experiment " + exp + " --runs 3 --reuse " + earlier.string() + " --json " +
+  const Result ok = runAnnevo("experiment " + exp + " --runs 3 --reuse " + earlier.string() + " --json " +
                            (dir / "again.json").string());
   ASSERT_EQ(ok.exitCode, 0) << ok.output;
   EXPECT_NE(ok.output.find("2 re-run and matched"), std::string::npos) << ok.output;
@@ -449,7 +449,7 @@ TEST(EvoCli, ExperimentReuseChecksTheFileAndRecordsItsHash) {
     json j = good;
     change(j["rows"][0]["runs"][0]);
     std::ofstream(dir / name) << j.dump(2);
-    return annevo("experiment " + exp + " --runs 3 --reuse " + (dir / name).string());
+    return runAnnevo("experiment " + exp + " --runs 3 --reuse " + (dir / name).string());
   };
   // Fewer evaluations than the run took: only the re-run can tell.
   const Result fewer =
