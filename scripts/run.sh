@@ -12,6 +12,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 scenario=$root/scenarios/food_gathering.xml
 if [ $# -gt 0 ] && [[ "$1" == *.xml ]]; then scenario=$1; shift; fi
 out=$root/runs/$(basename "$scenario" .xml)
+mkdir -p "$root/runs"  # swarmsim creates only the run's own folder
 "$root/build/src/sim/swarmsim" "$scenario" --output "$out" --scene-every 10 "$@"
 echo "results: $out"
 "$root/build/src/tools/annevo" report "$out" -o "$out/report.html" >/dev/null

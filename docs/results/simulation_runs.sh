@@ -32,6 +32,7 @@ for scen in food_gathering wall_following obstacle_avoidance; do
         -e '/name="WeightScale"/d' \
         -e "s|<Param name=\"algorithm\" value=\"[^\"]*\"/>|<Param name=\"algorithm\" value=\"$alg\"/>$extra|" \
         -e '/stopEvolutionFitness/d' "$SRC/scenarios/$scen.xml" > "$f"
+    mkdir -p "$OUT/$scen/$alg"  # swarmsim creates only the seed's own folder
     for seed in 1 2 3 4 5; do
       echo "$f $OUT/$scen/$alg/$seed $seed" >> "$jobs"
     done
