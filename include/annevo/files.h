@@ -39,6 +39,11 @@ inline constexpr std::uintmax_t kMaxInputBytes = std::uintmax_t{256} << 20;
 // "256 MiB" for kMaxInputBytes: a byte count as a user reads it.
 std::string byteCountText(std::uintmax_t bytes);
 
+// What a file of st_mode `mode` is, for messages: "a regular file", "a
+// directory", "a FIFO (named pipe)", "a character device", "a block
+// device", "a socket".
+std::string fileKindText(unsigned mode);
+
 // UserError unless `path` (symbolic links followed) is an existing regular
 // file: "PATH: is a FIFO; expected WHAT (a regular file)", or "PATH: cannot
 // read: No such file or directory; expected WHAT". `what` says what the file

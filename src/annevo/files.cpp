@@ -16,12 +16,7 @@
 
 namespace annevo {
 
-namespace {
-
-std::string reason(int err) { return std::strerror(err); }
-
-// What a non-regular file is, for messages.
-std::string kindOf(mode_t mode) {
+std::string fileKindText(unsigned mode) {
   if (S_ISREG(mode)) return "a regular file";
   if (S_ISDIR(mode)) return "a directory";
   if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
@@ -30,6 +25,12 @@ std::string kindOf(mode_t mode) {
   if (S_ISSOCK(mode)) return "a socket";
   return "not a regular file";
 }
+
+namespace {
+
+std::string reason(int err) { return std::strerror(err); }
+
+std::string kindOf(mode_t mode) { return fileKindText(mode); }
 
 std::string expectedText(const std::string& what) {
   return what.empty() ? std::string("expected a regular file") : "expected " + what;

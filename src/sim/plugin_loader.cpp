@@ -23,6 +23,7 @@
 #include <mutex>
 
 #include "annevo/error.h"
+#include "annevo/files.h"
 #include "file_hash.h"
 
 namespace sim::detail {
@@ -46,14 +47,7 @@ constexpr int kClass = sizeof(void*) == 8 ? ELFCLASS64 : ELFCLASS32;
 
 const char* kExpected = "; expected a plugin: an ELF shared library (.so) built against the swarmsim SDK";
 
-std::string kindOf(mode_t mode) {
-  if (S_ISDIR(mode)) return "a directory";
-  if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
-  if (S_ISCHR(mode)) return "a character device";
-  if (S_ISBLK(mode)) return "a block device";
-  if (S_ISSOCK(mode)) return "a socket";
-  return "not a regular file";
-}
+std::string kindOf(mode_t mode) { return annevo::fileKindText(mode); }
 
 std::string readPlugin(const std::string& path, const std::string& file, int line) {
   auto fail = [&](const std::string& what) {
