@@ -15,6 +15,10 @@
 //   4. the robot goes back to its start pose if resetBetweenEvaluations.
 // With evolve=false the controller drives the network of `network` (watch a
 // saved controller), still scoring and logging its evaluations.
+// With mode=offline the controller evolves offline (sim/offline.h): the host
+// runs its algorithm and evaluates every network of a batch in fresh worlds
+// (`evaluations` worlds of `evaluationTime` s each, scores averaged); the
+// logs are those of an online run.
 // Parameters: docs/plugin.md.
 #pragma once
 
@@ -31,6 +35,7 @@
 #include "controllers/fitness.h"
 #include "evo/algorithm.h"
 #include "sim/controller.h"
+#include "sim/offline.h"
 
 namespace controllers {
 
@@ -56,6 +61,9 @@ struct RobotControllerConfig {
   std::optional<std::uint64_t> seed;   // the algorithm's seed; default: the controller's own stream
   std::string output;                  // log folder ("" = no logs); default: the run folder's CONTROLLER/
   bool savePng = true;
+  bool offline = false;          // mode=offline (sim/offline.h)
+  long long evaluations = 1;     // offline: worlds per network, scores averaged
+  double evaluationTime = 10.0;  // offline: simulated s per world
 
   // The controller's own parameters (docs/plugin.md); the rest of a
   // <Controller>'s <Param>s go to the driver, the fitness function
@@ -64,9 +72,11 @@ struct RobotControllerConfig {
   static RobotControllerConfig from(const annevo::ParamSet& params);
 };
 
-class RobotController : public sim::ControllerComponentBase, public FoodListener {
+class RobotController : public sim::ControllerComponentBase, public FoodListener, public sim::OfflineEvolution {
  public:
-  enum class Phase { Evolving, Reevaluating, Done, Watching };
+  // Offline: the host world before begin(), or an evaluation world before
+  // evaluate(); Evaluating: an evaluation world driving its network.
+  enum class Phase { Evolving, Reevaluating, Done, Watching, Offline, Evaluating };
 
   void initialize() override;
   void ProcessMessage(const sim::Message& message) override;
@@ -83,7 +93,19 @@ class RobotController : public sim::ControllerComponentBase, public FoodListener
   // The network under evaluation (the one the driver steps, compiled).
   const ann::RTNN& currentNetwork() const { return *current_; }
 
+  // Offline evolution (sim/offline.h; robot_controller_offline.cpp).
+  bool offline() const override { return config_.offline; }
+  void begin() override;
+  std::vector<Evaluation> nextBatch() override;
+  void tell(std::span<const double> scores) override;
+  std::uint64_t evaluationTicks() const override;
+  void evaluate(const std::string& network) override;
+  double score() const override { return fitness_->score(); }
+
  private:
+  void openLogs();
+  void makeAlgorithm(annevo::ParamSet params);
+  void noteEvaluation(double fitness, const ann::RTNN& net);  // an evolution-phase score
   void tick();
   void endEvaluation();
   void startEvaluation(const ann::RTNN* net);
@@ -114,6 +136,12 @@ class RobotController : public sim::ControllerComponentBase, public FoodListener
   bool bestSaved_ = true;
   bool pngWarned_ = false;  // a best.png could not be drawn (said once)
   std::vector<double> reevalScores_;
+  // Offline: the algorithm's parameters until begin(), the networks of the
+  // last batch, batches handed out, simulated s of all evaluation worlds.
+  std::optional<annevo::ParamSet> algorithmParams_;
+  std::vector<ann::RTNN> batch_;
+  std::uint64_t batches_ = 0;
+  double offlineTime_ = 0.0;
 
   annevo::StreamedOutput evalLog_, genLog_;  // docs/files.md
 };

@@ -72,6 +72,12 @@ const std::vector<ParamSpec>& RobotControllerConfig::specs() {
         ParamSpec::seed("seed", 0, "the algorithm's seed (default: derived from the run seed and the controller name)"),
         ParamSpec::text("output", "", "log folder (default: the run folder's CONTROLLER/)"),
         ParamSpec::boolean("savePng", d.savePng, "save best.png beside best.dot"),
+        ParamSpec::choice("mode", "online", {"online", "offline"},
+                          "online: one robot evaluates one network after another; offline: every network in "
+                          "fresh worlds from the scenario's start, spread over swarmsim --workers and MPI ranks"),
+        ParamSpec::integer("evaluations", d.evaluations, 1, 1000000,
+                           "offline: worlds per network, each with its own seed; the score is their mean"),
+        ParamSpec::real("evaluationTime", d.evaluationTime, 1e-9, 1e9, "offline: simulated seconds per world"),
     };
   }();
   return table;
@@ -93,6 +99,9 @@ RobotControllerConfig RobotControllerConfig::from(const annevo::ParamSet& p) {
   if (p.wasGiven("seed")) c.seed = p.getSeed("seed");
   c.output = p.getString("output");
   c.savePng = p.getBool("savePng");
+  c.offline = p.getString("mode") == "offline";
+  c.evaluations = p.getInt("evaluations");
+  c.evaluationTime = p.getDouble("evaluationTime");
   return c;
 }
 
@@ -107,6 +116,19 @@ void RobotController::initialize() {
   c.output = own.wasGiven("output") ? resolvePath(c.output, *this)
                                     : (outputDir().empty() ? std::string() : outputDir() + "/" + controllerName());
   if (!c.evolve && c.network.empty()) throw paramError("network", "a .dot file to drive with when evolve=false", "");
+  if (c.offline && !c.evolve)
+    throw paramError("evolve", "true with mode=offline (evolve=false drives a saved network online)", "false");
+  if (c.offline && c.stopEvolutionGeneration == 0)
+    throw paramError(
+        "stopEvolutionGeneration",
+        "at least 1 with mode=offline (evolution ends after that many generations; 0, no limit, is for online "
+        "runs)",
+        "0");
+  if (c.offline && evaluationTicks() == 0)
+    throw paramError(
+        "evaluationTime",
+        "at least one time step (" + annevo::numberText(gameManager().timeStep()) + " s) with mode=offline",
+        annevo::numberText(c.evaluationTime));
   const evo::AlgorithmInfo& info = evo::EvolutionAlgorithmFactory::info(c.algorithm);
 
   // 2. The driver.
@@ -143,7 +165,27 @@ void RobotController::initialize() {
   }
   annevo::ParamSet algorithmParams = annevo::parseParams(info.params, rest, origin);
 
-  // Logs.
+  if (c.offline) {  // the algorithm and the logs at begin(), in the host world only
+    phase_ = Phase::Offline;
+    algorithmParams_ = std::move(algorithmParams);
+    return;
+  }
+  openLogs();
+
+  // The first network.
+  if (!c.evolve) {
+    phase_ = Phase::Watching;
+    watched_ = loadNetwork(c.network, driver_->inputCount(), *this);
+    startEvaluation(&*watched_);
+    return;
+  }
+  makeAlgorithm(std::move(algorithmParams));
+  phase_ = Phase::Evolving;
+  startEvaluation(&algorithm_->nextRtnn(0.0));
+}
+
+void RobotController::openLogs() {
+  RobotControllerConfig& c = config_;
   if (!c.output.empty()) {
     try {
       annevo::createOutputFolder(c.output, "the log folder");
@@ -155,14 +197,12 @@ void RobotController::initialize() {
     evalLog_.stream() << "robot,evaluation,generation,phase,fitness,neurons,links,time\n";
     genLog_.stream() << "robot,generation,evaluations,best,mean,median,bestSoFar,time\n";
   }
+}
 
-  // The first network.
-  if (!c.evolve) {
-    phase_ = Phase::Watching;
-    watched_ = loadNetwork(c.network, driver_->inputCount(), *this);
-    startEvaluation(&*watched_);
-    return;
-  }
+void RobotController::makeAlgorithm(annevo::ParamSet algorithmParams) {
+  const RobotControllerConfig& c = config_;
+  const annevo::ParamOrigin origin = paramOrigin();
+  const evo::AlgorithmInfo& info = evo::EvolutionAlgorithmFactory::info(c.algorithm);
   // Online defaults (docs/plugin.md): small populations and bounded
   // activations unless the scenario says otherwise; GNARL's fmax is the
   // problem's, the fitness function's maximum when it is bounded.
@@ -183,8 +223,6 @@ void RobotController::initialize() {
                        "an algorithm that accepts an initial network (gnarl-classic, gnarl-island, random-search)",
                        c.algorithm);
   }
-  phase_ = Phase::Evolving;
-  startEvaluation(&algorithm_->nextRtnn(0.0));
 }
 
 void RobotController::startEvaluation(const ann::RTNN* net) {
@@ -210,6 +248,7 @@ void RobotController::ProcessMessage(const sim::Message& message) {
 }
 
 void RobotController::tick() {
+  if (phase_ == Phase::Offline) return;  // no network to drive
   const auto [left, right] = driver_->tick(robot());
   if (phase_ == Phase::Done) return;
   // What the robot itself sensed and did this tick (online fitness).
@@ -224,6 +263,7 @@ void RobotController::tick() {
   foodTotal_ += pendingFood_;
   pendingFood_ = 0;
   fitness_->update(in);
+  if (phase_ == Phase::Evaluating) return;  // offline: the host steps the world evaluationTicks() ticks
   if (++ticksDone_ >= config_.ticksPerDriver) endEvaluation();
 }
 
@@ -260,14 +300,7 @@ void RobotController::endEvaluation() {
   }
 
   // Evolving: log, report to the algorithm (thesis nextRtnn), keep the best.
-  const std::size_t generation = algorithm_->generation();
-  logEvaluation(f, "evolution", generation, evaluated);
-  generationScores_.push_back(f);
-  if (!bestNet_ || f > bestFitness_) {
-    bestFitness_ = f;
-    bestNet_ = evaluated;
-    bestSaved_ = false;
-  }
+  noteEvaluation(f, evaluated);
   const ann::RTNN& next = algorithm_->nextRtnn(f);
   if (algorithm_->generation() != lastGeneration_) {
     logGeneration(lastGeneration_);
@@ -289,6 +322,16 @@ void RobotController::endEvaluation() {
     return;
   }
   startEvaluation(&next);
+}
+
+void RobotController::noteEvaluation(double f, const ann::RTNN& evaluated) {
+  logEvaluation(f, "evolution", algorithm_->generation(), evaluated);
+  generationScores_.push_back(f);
+  if (!bestNet_ || f > bestFitness_) {
+    bestFitness_ = f;
+    bestNet_ = evaluated;
+    bestSaved_ = false;
+  }
 }
 
 void RobotController::logEvaluation(double fitness, const char* phase, std::size_t generation, const ann::RTNN& net) {
@@ -316,6 +359,7 @@ void RobotController::logGeneration(std::size_t generation) {
 }
 
 double RobotController::endTime() const {
+  if (config_.offline) return offlineTime_;  // simulated s of every evaluation world so far
   // Called while the evaluation's last tick is processed: that tick ends one step later.
   return static_cast<double>(gameManager().tick() + 1) * gameManager().timeStep();
 }

@@ -8,7 +8,8 @@ include(GNUInstallDirs)
 file(GLOB SWARMSIM_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM SWARMSIM_CORE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/render.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/config.cpp ${CMAKE_CURRENT_SOURCE_DIR}/ros_bridge.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/seeds.cpp)  # seeds.cpp: swarmsim --seeds, in the command
+     ${CMAKE_CURRENT_SOURCE_DIR}/seeds.cpp ${CMAKE_CURRENT_SOURCE_DIR}/offline.cpp)
+# seeds.cpp (swarmsim --seeds) and offline.cpp (offline evolution) use MPI ranks: in the command
 # Plugin files are checked with libelf before dlopen (plugin_loader.cpp).
 pkg_check_modules(LIBELF REQUIRED IMPORTED_TARGET libelf)
 add_library(swarmsim_core STATIC ${SWARMSIM_CORE_SOURCES})
@@ -25,7 +26,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render.cpp)
 endif()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
-  add_executable(swarmsim main.cpp seeds.cpp)
+  add_executable(swarmsim main.cpp seeds.cpp offline.cpp)
   target_link_libraries(swarmsim PRIVATE swarmsim_core annevo_cli annevo_run distributed_core Threads::Threads)
   if(ANNEVO_HAVE_ROS)
     # swarmsim --ros: the simulated robots on ROS topics (docs/real-robot.md).

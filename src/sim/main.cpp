@@ -6,9 +6,13 @@
 //            [--screenshot-every K DIR] [--rays] [--quiet] [--ros [--ros-timeout S]]
 //            [--plugin-path DIR]... [--allow-plugin FILE]...
 //   swarmsim SCENARIO.xml --seeds 1-30 --output DIR [--workers N] [...]
+//   swarmsim OFFLINE.xml [--workers N] [--seed S] [--output DIR]
 //
 // --seeds runs every seed into DIR/seed-K/, N at once, or over the ranks of
-// an MPI job under mpirun (seeds.h; docs/swarmsim.md, "Many seeds").
+// an MPI job under mpirun (seeds.h; docs/swarmsim.md, "Many seeds"). A
+// scenario with a controller in mode=offline evolves offline, its
+// evaluations on N worker processes or over the ranks of an MPI job
+// (offline.h; docs/swarmsim.md, "Offline evolution").
 //
 // Plugins load only from trusted folders or as allowed files (docs/plugin.md,
 // "Trust"); each loaded one is logged with its SHA-256. OUTPUT/manifest.json
@@ -45,7 +49,9 @@
 #include "annevo/params.h"
 #include "cli.h"
 #include "distributed/cluster.h"
+#include "distributed/dispatch.h"
 #include "manifest.h"
+#include "offline.h"
 #include "plugin_loader.h"
 #include "scene_recorder.h"
 #include "seeds.h"
@@ -82,6 +88,7 @@ struct Options {
   bool gui = false, quiet = false, rays = false;
   bool ros = false;
   double rosTimeout = 10;
+  unsigned workers = 1;          // --workers: seeds at once, or offline evaluation processes
   sim::PluginTrust pluginTrust;  // --plugin-path, --allow-plugin
   int argc = 0;
   const char* const* argv = nullptr;
@@ -245,6 +252,32 @@ int run(const Options& o) {
   manifest.addFile("scenario", o.scenario);
   const std::string manifestFile = (fs::path(outputDir) / "manifest.json").string();
   sim::Simulation simulation(scenario, sim::RunOptions{outputDir, seed});
+  std::string offlineName;
+  sim::OfflineEvolution* offline = sim::offlineController(simulation, &offlineName);
+  if (offline) {
+    // The host world is not stepped: flags about its ticks have nothing to act on.
+    const std::pair<bool, const char*> stepping[] = {{o.seconds.has_value(), "--seconds"},
+                                                     {o.steps.has_value(), "--steps"},
+                                                     {!o.trace.empty(), "--trace"},
+                                                     {o.sceneEvery > 0, "--scene-every"},
+                                                     {o.gui, "--gui"},
+                                                     {!o.screenshot.empty(), "--screenshot"},
+                                                     {every > 0, "--screenshot-every"},
+                                                     {o.ros, "--ros"},
+                                                     {o.rays, "--rays"}};
+    for (const auto& [given, flag] : stepping)
+      if (given)
+        throw annevo::UserError(std::string(flag) + ": controller '" + offlineName +
+                                    "' evolves offline (mode=offline) in fresh worlds, so no world of this run is "
+                                    "stepped or shown; expected no " +
+                                    flag,
+                                o.scenario);
+  } else if (o.workers > 1) {
+    throw annevo::UserError("--workers " + std::to_string(o.workers) +
+                                ": expected --seeds, or a scenario with a controller in mode=offline (an online run "
+                                "is one world in one process)",
+                            o.scenario);
+  }
   for (const sim::detail::LoadedPlugin& p : sim::detail::loadedPlugins()) {
     manifest.addFile("plugin", p.path, p.sha256);
     if (!o.quiet) std::fprintf(stderr, "swarmsim: plugin %s sha256 %s\n", p.path.c_str(), p.sha256.c_str());
@@ -305,7 +338,9 @@ int run(const Options& o) {
       }
     }
   } failedRun{manifest, manifestFile, simulation};
-  while (done < total && !simulation.gameManager().stopRequested() && !interruptSignal) {
+  std::optional<sim::OfflineSummary> offlineRun;
+  if (offline) offlineRun = sim::runOffline(scenario, offlineName, *offline, o.workers, interruptSignal);
+  while (!offline && done < total && !simulation.gameManager().stopRequested() && !interruptSignal) {
     simulation.step();
     ++done;
     if (trace) trace->write(simulation);
@@ -347,12 +382,27 @@ int run(const Options& o) {
   const bool stopped = simulation.gameManager().stopRequested();
   manifest.write(manifestFile, interruptSignal ? "interrupted" : stopped ? "stopped" : "finished");
   failedRun.ended = true;
+  if (interruptSignal && offlineRun) {
+    std::fprintf(stderr, "swarmsim: interrupted by signal %d after %llu evaluation worlds; outputs written to %s\n",
+                 static_cast<int>(interruptSignal), (unsigned long long)offlineRun->worlds, outputDir.c_str());
+    return 128 + interruptSignal;
+  }
   if (interruptSignal) {
     std::fprintf(stderr, "swarmsim: interrupted by signal %d after %llu ticks; outputs written to %s\n",
                  static_cast<int>(interruptSignal), (unsigned long long)done, outputDir.c_str());
     return 128 + interruptSignal;
   }
-  if (!o.quiet)
+  if (!o.quiet && offlineRun) {
+    const char* on = distributed::Cluster::current().distributed() ? "ranks"
+                     : offlineRun->evaluators == 1                 ? "process"
+                                                                   : "processes";
+    std::printf(
+        "swarmsim: offline evolution of '%s': %llu batches, %llu evaluation worlds in %.2f s on %u %s "
+        "(%.1f worlds/s), seed %llu, output %s\n",
+        offlineName.c_str(), (unsigned long long)offlineRun->batches, (unsigned long long)offlineRun->worlds, wall,
+        offlineRun->evaluators, on, wall > 0 ? offlineRun->worlds / wall : 0.0, (unsigned long long)seed,
+        outputDir.c_str());
+  } else if (!o.quiet)
     std::printf("swarmsim: %llu ticks (%.2f s simulated) in %.2f s, %.0f steps/s, seed %llu, output %s\n",
                 (unsigned long long)done, done * dt, wall, wall > 0 ? done / wall : 0.0, (unsigned long long)seed,
                 outputDir.c_str());
@@ -413,20 +463,28 @@ int main(int argc, char** argv) {
   app.add_flag("--list-controllers", list,
                "List the controller types of the scenario's plugins (or of libann.so) with their parameters");
   std::string seeds;
-  unsigned workers = 1;
   CLI::Option* seedsOption =
       app.add_option("--seeds", seeds, "Run every seed (e.g. 1-30 or 1,4,10-12) into OUTPUT/seed-K (needs --output)")
           ->type_name("SEEDS");
   for (const char* other :
        {"--seed", "--trace", "--gui", "--screenshot", "--screenshot-every", "--ros", "--list-controllers"})
     seedsOption->excludes(app.get_option(other));
-  app.add_option("--workers", workers, "With --seeds: seeds run at once on this machine (default 1)")
-      ->check(CLI::Range(1u, 256u))
-      ->needs(seedsOption);
-  // Under mpirun, --seeds spreads the seeds over the ranks; anything else runs on rank 0 only.
+  app.add_option("--workers", o.workers,
+                 "With --seeds: seeds run at once on this machine; with a scenario in offline mode: processes "
+                 "evaluating its networks (default 1)")
+      ->check(CLI::Range(1u, 256u));
+  // Under mpirun, --seeds spreads the seeds over the ranks, an offline scenario its evaluations; anything else
+  // runs on rank 0 only, the other ranks waiting for evaluations until rank 0 ends.
   distributed::Cluster& cluster = distributed::Cluster::join(argc, argv);
   return cluster.leave(annevo::cli::runMain("swarmsim", app, argc, argv, [&] {
-    if (!cluster.root() && seeds.empty()) return 0;
+    if (!cluster.root() && seeds.empty()) return sim::serveRank(o.scenario, o.pluginTrust);
+    struct StopRanks {  // rank 0 of a run that is not --seeds: the serving ranks end with it
+      distributed::Cluster& c;
+      bool on;
+      ~StopRanks() {
+        if (on) distributed::stopWorkers(c);
+      }
+    } stopRanks{cluster, cluster.distributed() && seeds.empty()};
     checkPluginFlags(o.pluginTrust);
     o.argc = argc;
     o.argv = argv;
@@ -440,7 +498,7 @@ int main(int argc, char** argv) {
     o.rosTimeout = n.getDouble("ros_timeout");
     if (!seeds.empty()) {
       if (o.output.empty()) throw annevo::UserError("--seeds needs --output DIR (every seed runs into DIR/seed-K)");
-      return sim::runSeeds(argc, argv, seeds, o.output, workers);
+      return sim::runSeeds(argc, argv, seeds, o.output, o.workers);
     }
     return run(o);
   }));

@@ -306,3 +306,46 @@ TEST(MpiSeeds, AFailedSeedFailsTheCommandAndIsNamed) {
 #endif
 
 }  // namespace
+
+TEST(MpiOffline, TwoRanksWriteTheFilesOfOneWorker) {
+  const fs::path dir = scratch("offline");
+  const std::string base = std::string(ANNEVO_SWARMSIM) + " " +
+                           shellQuote(kSource + "/scenarios/offline_obstacle_avoidance.xml") + " --output " +
+                           shellQuote((dir / "out").string());
+  // Each way into the same folder (the manifest records it), then moved aside.
+  const Result one = shell(base + " --workers 1");
+  ASSERT_EQ(one.exitCode, 0) << one.output;
+  fs::rename(dir / "out", dir / "one");
+  const Result ranks = shell(mpirun(2) + base);
+  ASSERT_EQ(ranks.exitCode, 0) << ranks.output;
+  EXPECT_NE(ranks.output.find("206 evaluation worlds"), std::string::npos) << ranks.output;
+  EXPECT_NE(ranks.output.find("on 2 ranks"), std::string::npos) << ranks.output;
+  fs::rename(dir / "out", dir / "ranks");
+
+  const std::vector<fs::path> files = filesBelow(dir / "one");
+  EXPECT_EQ(filesBelow(dir / "ranks"), files);
+  EXPECT_EQ(files.size(), 5u);  // the manifest, the logs, best.dot and best.png
+  for (const fs::path& f : files) {
+    const std::string a = readFile(dir / "one" / f), b = readFile(dir / "ranks" / f);
+    if (f.filename() == "manifest.json")
+      EXPECT_NE(b.find("\"ended\": \"finished\""), std::string::npos) << b;
+    else
+      EXPECT_EQ(b, a) << f;
+  }
+  EXPECT_NE(readFile(dir / "one" / "avoider" / "evaluations.csv").find(",reevaluation,"), std::string::npos);
+  // --workers is for one machine: in an MPI job every rank is a worker.
+  const Result both = shell(mpirun(2) + base + " --workers 2");
+  EXPECT_NE(both.exitCode, 0) << both.output;
+  EXPECT_NE(both.output.find("--workers 2: in an MPI job every rank evaluates one world at a time"), std::string::npos)
+      << both.output;
+}
+
+TEST(MpiOffline, AnOnlineRunEndsItsWaitingRanks) {
+  // Ranks other than 0 wait for offline evaluations; an online run ends them.
+  const fs::path dir = scratch("online");
+  const Result r =
+      shell(mpirun(2) + std::string(ANNEVO_SWARMSIM) + " " + shellQuote(kSource + "/scenarios/obstacle_avoidance.xml") +
+            " --seconds 1 --output " + shellQuote((dir / "out").string()));
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("swarmsim: 100 ticks"), std::string::npos) << r.output;
+}
