@@ -89,6 +89,13 @@ RobotHost::RobotHost(sim::Robot& backend, const RobotFile& file, const std::stri
   b.line = spec.line;
   c->bind(std::move(b));
   c->initialize();
+  if (auto* rc = dynamic_cast<controllers::RobotController*>(c.get()); rc && rc->offline()) {
+    const auto line = spec.paramLines.find("mode");
+    throw annevo::UserError("controller '" + spec.name +
+                                "': mode=offline evaluates networks in fresh simulated worlds (swarmsim), which a "
+                                "robot has not; expected <Param name=\"mode\" value=\"online\"/>",
+                            file_, line != spec.paramLines.end() ? line->second : spec.line);
+  }
   if (auto* rc = dynamic_cast<controllers::RobotController*>(c.get()); rc && rc->config().resetBetweenEvaluations) {
     const auto line = spec.paramLines.find("resetBetweenEvaluations");
     throw annevo::UserError(

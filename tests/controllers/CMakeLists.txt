@@ -5,7 +5,8 @@ add_subdirectory(${PROJECT_SOURCE_DIR}/examples/fitness_plugin ${CMAKE_CURRENT_B
 
 file(GLOB CONTROLLER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(test_controllers ${CONTROLLER_TEST_SOURCES})
-target_link_libraries(test_controllers PRIVATE annevo_components controllers rtnn swarmsim_core
+# annevo_robot_host: what annevo-robot refuses (test_robot_host_offline.cpp).
+target_link_libraries(test_controllers PRIVATE annevo_components controllers rtnn swarmsim_core annevo_robot_host
   GTest::gtest GTest::gtest_main Threads::Threads)
 target_include_directories(test_controllers PRIVATE ${PROJECT_SOURCE_DIR}/tests/sim)
 add_dependencies(test_controllers ann annevo_fitness_plugin)
