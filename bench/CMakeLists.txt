@@ -47,3 +47,17 @@ if(ANNEVO_HAVE_MPI AND MPIEXEC_EXECUTABLE)
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
     PASS_REGULAR_EXPRESSION "us per run dispatched")
 endif()
+
+# bench_offline (not a Google Benchmark program): worlds on threads against
+# processes (ODE's quickstep lock) and what sending a network to an offline
+# worker process costs (docs/cluster.md). Its smoke test runs it briefly.
+if(TARGET swarmsim)
+  add_executable(bench_offline offline/bench_offline.cpp ${PROJECT_SOURCE_DIR}/src/sim/offline.cpp)
+  target_link_libraries(bench_offline PRIVATE swarmsim_core distributed_core Threads::Threads)
+  target_include_directories(bench_offline PRIVATE ${PROJECT_SOURCE_DIR}/src/sim)
+  target_compile_definitions(bench_offline PRIVATE ANNEVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(bench_offline ann)
+  add_test(NAME bench_smoke.bench_offline COMMAND bench_offline 1 200)
+  set_tests_properties(bench_smoke.bench_offline PROPERTIES LABELS bench TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "us more")
+endif()

@@ -125,113 +125,96 @@ std::optional<std::pair<char, std::string>> readFrame(int fd) {
   ::_exit(0);
 }
 
-// N worker processes forked from this one; the destructor closes their
-// sockets (they exit), kills those still evaluating and waits for all.
-class WorkerPool {
- public:
-  WorkerPool(unsigned count, const distributed::Work& work) {
-    std::fflush(nullptr);
-    for (unsigned w = 0; w < count; ++w) {
-      int fds[2];
-      if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, fds) != 0)
-        throw std::runtime_error(std::string("socketpair: ") + std::strerror(errno));
-      const pid_t pid = ::fork();
-      if (pid < 0) {
-        const int e = errno;
-        ::close(fds[0]);
-        ::close(fds[1]);
-        throw std::runtime_error(std::string("cannot start an offline worker process: ") + std::strerror(e));
-      }
-      if (pid == 0) {
-        ::close(fds[0]);
-        for (const Worker& other : workers_) ::close(other.fd);  // their ends stay the host's alone
-        workerLoop(fds[1], work);
-      }
-      ::close(fds[1]);
-      workers_.push_back(Worker{pid, fds[0], std::nullopt});
-    }
-  }
-  ~WorkerPool() {
-    for (Worker& w : workers_) {
-      ::close(w.fd);
-      if (w.busy && w.pid > 0) ::kill(w.pid, SIGKILL);  // an evaluation nobody waits for
-    }
-    for (Worker& w : workers_) {
-      if (w.pid <= 0) continue;  // already waited for
-      int status = 0;
-      while (::waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {
-      }
-    }
-  }
-  WorkerPool(const WorkerPool&) = delete;
-  WorkerPool& operator=(const WorkerPool&) = delete;
-
-  // answers[k] = the answer to tasks[k]; false when `stop` became nonzero first.
-  bool run(const std::vector<std::string>& tasks, std::vector<std::string>& answers,
-           const volatile std::sig_atomic_t& stop) {
-    answers.assign(tasks.size(), {});
-    std::size_t next = 0, done = 0;
-    while (done < tasks.size()) {
-      if (stop) return false;
-      for (Worker& w : workers_)
-        if (!w.busy && next < tasks.size()) {
-          writeFrame(w.fd, 'T', tasks[next]);
-          w.busy = next++;
-        }
-      std::vector<pollfd> fds;
-      std::vector<Worker*> polled;
-      for (Worker& w : workers_)
-        if (w.busy) {
-          fds.push_back(pollfd{w.fd, POLLIN, 0});
-          polled.push_back(&w);
-        }
-      if (::poll(fds.data(), fds.size(), -1) < 0) {
-        if (errno == EINTR) continue;  // a signal: look at `stop`
-        throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
-      }
-      for (std::size_t i = 0; i < fds.size(); ++i) {
-        if (!fds[i].revents) continue;
-        Worker& w = *polled[i];
-        const auto frame = readFrame(w.fd);
-        if (!frame) throw std::runtime_error(died(w));
-        const std::size_t k = *w.busy;
-        w.busy.reset();
-        if (frame->first == 'E')
-          throw std::runtime_error("offline worker process " + std::to_string(w.pid) + ": " + frame->second);
-        answers[k] = frame->second;
-        ++done;
-      }
-    }
-    return true;
-  }
-
- private:
-  struct Worker {
-    pid_t pid;
-    int fd;
-    std::optional<std::size_t> busy;  // the task it works on
-  };
-
-  // What became of a worker whose socket closed during an evaluation.
-  static std::string died(Worker& w) {
-    int status = 0;
-    pid_t r = 0;
-    while ((r = ::waitpid(w.pid, &status, 0)) < 0 && errno == EINTR) {
-    }
-    w.busy.reset();
-    std::string how = "ended";
-    if (r == w.pid && WIFSIGNALED(status))
-      how = "was killed by signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
-    else if (r == w.pid && WIFEXITED(status))
-      how = "exited with code " + std::to_string(WEXITSTATUS(status));
-    w.pid = -1;  // waited for
-    return "offline worker process " + how + " during an evaluation; the run is incomplete";
-  }
-
-  std::vector<Worker> workers_;
-};
-
 }  // namespace
+
+WorkerPool::WorkerPool(unsigned count, const distributed::Work& work) {
+  std::fflush(nullptr);
+  for (unsigned w = 0; w < count; ++w) {
+    int fds[2];
+    if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, fds) != 0)
+      throw std::runtime_error(std::string("socketpair: ") + std::strerror(errno));
+    const pid_t pid = ::fork();
+    if (pid < 0) {
+      const int e = errno;
+      ::close(fds[0]);
+      ::close(fds[1]);
+      throw std::runtime_error(std::string("cannot start an offline worker process: ") + std::strerror(e));
+    }
+    if (pid == 0) {
+      ::close(fds[0]);
+      for (const Worker& other : workers_) ::close(other.fd);  // their ends stay the host's alone
+      workerLoop(fds[1], work);
+    }
+    ::close(fds[1]);
+    workers_.push_back(Worker{pid, fds[0], std::nullopt});
+  }
+}
+
+WorkerPool::~WorkerPool() {
+  for (Worker& w : workers_) {
+    ::close(w.fd);
+    if (w.busy && w.pid > 0) ::kill(w.pid, SIGKILL);  // an evaluation nobody waits for
+  }
+  for (Worker& w : workers_) {
+    if (w.pid <= 0) continue;  // already waited for
+    int status = 0;
+    while (::waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {
+    }
+  }
+}
+
+bool WorkerPool::run(const std::vector<std::string>& tasks, std::vector<std::string>& answers,
+                     const volatile std::sig_atomic_t& stop) {
+  answers.assign(tasks.size(), {});
+  std::size_t next = 0, done = 0;
+  while (done < tasks.size()) {
+    if (stop) return false;
+    for (Worker& w : workers_)
+      if (!w.busy && next < tasks.size()) {
+        writeFrame(w.fd, 'T', tasks[next]);
+        w.busy = next++;
+      }
+    std::vector<pollfd> fds;
+    std::vector<Worker*> polled;
+    for (Worker& w : workers_)
+      if (w.busy) {
+        fds.push_back(pollfd{w.fd, POLLIN, 0});
+        polled.push_back(&w);
+      }
+    if (::poll(fds.data(), fds.size(), -1) < 0) {
+      if (errno == EINTR) continue;  // a signal: look at `stop`
+      throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
+    }
+    for (std::size_t i = 0; i < fds.size(); ++i) {
+      if (!fds[i].revents) continue;
+      Worker& w = *polled[i];
+      const auto frame = readFrame(w.fd);
+      if (!frame) throw std::runtime_error(died(w));
+      const std::size_t k = *w.busy;
+      w.busy.reset();
+      if (frame->first == 'E')
+        throw std::runtime_error("offline worker process " + std::to_string(w.pid) + ": " + frame->second);
+      answers[k] = frame->second;
+      ++done;
+    }
+  }
+  return true;
+}
+
+std::string WorkerPool::died(Worker& w) {
+  int status = 0;
+  pid_t r = 0;
+  while ((r = ::waitpid(w.pid, &status, 0)) < 0 && errno == EINTR) {
+  }
+  w.busy.reset();
+  std::string how = "ended";
+  if (r == w.pid && WIFSIGNALED(status))
+    how = "was killed by signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
+  else if (r == w.pid && WIFEXITED(status))
+    how = "exited with code " + std::to_string(WEXITSTATUS(status));
+  w.pid = -1;  // waited for
+  return "offline worker process " + how + " during an evaluation; the run is incomplete";
+}
 
 OfflineEvolution* offlineController(Simulation& world, std::string* name) {
   OfflineEvolution* found = nullptr;

@@ -18,15 +18,45 @@
 // world's seed, so the files of a run are the same whichever way it ran.
 #pragma once
 
+#include <sys/types.h>
+
 #include <csignal>
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "config.h"
+#include "distributed/dispatch.h"
 #include "sim/offline.h"
 #include "simulation.h"
 
 namespace sim {
+
+// N worker processes forked from this one (see above), each doing work(task)
+// for the tasks sent to it. The destructor closes their sockets (they exit),
+// kills those still working and waits for all of them.
+class WorkerPool {
+ public:
+  WorkerPool(unsigned count, const distributed::Work& work);
+  ~WorkerPool();
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+  // answers[k] = work(tasks[k]), the next task to whichever worker is free;
+  // false when `stop` became nonzero first. std::runtime_error when a worker
+  // died or its work threw.
+  bool run(const std::vector<std::string>& tasks, std::vector<std::string>& answers,
+           const volatile std::sig_atomic_t& stop);
+
+ private:
+  struct Worker {
+    pid_t pid;
+    int fd;
+    std::optional<std::size_t> busy;  // the task it works on
+  };
+  static std::string died(Worker& w);  // what became of a worker whose socket closed
+  std::vector<Worker> workers_;
+};
 
 // The controller of `world` that evolves offline and its name, or nullptr
 // when every controller runs online. UserError when more than one does.
