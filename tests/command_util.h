@@ -30,6 +30,13 @@ inline Result runShell(const std::string& command) {
   return r;
 }
 
+#ifdef ANNEVO_BINARY_DIR
+// The built annevo with `args` (a shell command line).
+inline Result runAnnevo(const std::string& args) {
+  return runShell(std::string(ANNEVO_BINARY_DIR) + "/src/tools/annevo " + args);
+}
+#endif
+
 inline std::string readFile(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::stringstream s;

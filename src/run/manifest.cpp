@@ -58,6 +58,7 @@ void Manifest::write(const std::string& path, const std::string& ended) {
   j["annevoVersion"] = version();
   j["gitCommit"] = gitCommit();
   if (hasSeed_) j["seed"] = seed_;
+  if (!seeds_.empty()) j["seeds"] = seeds_;
   nlohmann::ordered_json files = nlohmann::ordered_json::array();
   for (const auto& f : files_) files.push_back({{"role", f.role}, {"path", f.path}, {"sha256", f.sha256}});
   j["files"] = files;

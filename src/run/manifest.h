@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace annevo::run {
@@ -30,6 +31,8 @@ class Manifest {
     seed_ = seed;
     hasSeed_ = true;
   }
+  // Several seeds (e.g. one per row of an experiment), written as "seeds".
+  void setSeeds(std::vector<std::uint64_t> seeds) { seeds_ = std::move(seeds); }
   // Adds a file the run read, hashing it now (UserError when unreadable); a
   // file already listed is not added again.
   void addFile(const std::string& role, const std::string& path);
@@ -53,6 +56,7 @@ class Manifest {
   std::string start_;
   std::uint64_t seed_ = 0;
   bool hasSeed_ = false;
+  std::vector<std::uint64_t> seeds_;
   std::vector<ManifestFile> files_;
 };
 

@@ -175,9 +175,13 @@ TEST(MpiExperiment, AKilledRankFailsTheJobAndLeavesNoCompleteOutput) {
   EXPECT_FALSE(fs::exists(dir / "out.md")) << output;  // the table is written at the end only
   if (fs::exists(dir / "out.json"))
     EXPECT_FALSE(nlohmann::json::parse(readFile(dir / "out.json"))["complete"].get<bool>());
+  // The manifest says the runs did not finish.
+  EXPECT_NE(nlohmann::json::parse(readFile(dir / "out.manifest.json"))["ended"], "finished");
   for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
-    EXPECT_TRUE(name == "log.txt" || name == "out.json" || name.rfind("out.json.tmp.", 0) == 0) << name;
+    EXPECT_TRUE(name == "log.txt" || name == "out.json" || name == "out.manifest.json" ||
+                name.rfind("out.json.tmp.", 0) == 0)
+        << name;
   }
   for (pid_t p : children(job)) ADD_FAILURE() << "rank process " << p << " still running";
 }

@@ -22,9 +22,7 @@ using nlohmann::json;
 using test_util::readFile;
 using test_util::Result;
 
-Result runAnnevo(const std::string& args) {
-  return test_util::runShell(std::string(ANNEVO_BINARY_DIR) + "/src/tools/annevo " + args);
-}
+using test_util::runAnnevo;
 
 // A fresh, empty directory for one test.
 fs::path scratch(const std::string& name) { return test_util::scratchDir("annevo_evo_cli_", name); }

@@ -9,8 +9,9 @@ namespace annevo::tool {
 
 // annevo net info|step|prune|render (net_commands.cpp)
 void registerNetCommands(CLI::App& app);
-// annevo algorithms|benchmark|experiment (evo_commands.cpp)
-void registerEvoCommands(CLI::App& app);
+// annevo algorithms|benchmark|experiment (evo_commands.cpp); the command
+// line goes into the run manifest.
+void registerEvoCommands(CLI::App& app, int argc, const char* const* argv);
 // annevo report (report_command.cpp)
 void registerReportCommand(CLI::App& app);
 

@@ -31,6 +31,7 @@
 #include "commands.h"
 #include "distributed/runs.h"
 #include "evo/factory.h"
+#include "manifest.h"
 #include "tasks/experiment.h"
 #include "tasks/runner.h"
 
@@ -77,6 +78,59 @@ void checkNotInput(const std::string& path, const std::string& flag, const std::
 ParamSpec threadsSpec() {
   return ParamSpec::integer("threads", 0, 0, tasks::kMaxThreads, "threads (0: all cores); results do not depend on it");
 }
+
+// --- the run manifest beside the --json output ------------------------------------
+
+struct CommandLine {
+  int argc = 0;
+  const char* const* argv = nullptr;
+};
+
+// OUT.json -> OUT.manifest.json (a name not ending in .json: NAME.manifest.json).
+std::string manifestFileOf(const std::string& jsonOut) {
+  std::filesystem::path p(jsonOut);
+  if (p.extension() == ".json") p.replace_extension();
+  return p.string() + ".manifest.json";
+}
+
+// The manifest of a benchmark or an experiment with --json
+// (docs/experiments.md, "The run manifest"): written whole when the runs
+// start ("running") and when the result file is written ("finished"); an
+// error on the way leaves "failed", a killed process "running".
+class RunManifest {
+ public:
+  RunManifest(const std::string& jsonOut, const CommandLine& line)
+      : file_(jsonOut.empty() ? std::string() : manifestFileOf(jsonOut)), manifest_("annevo", line.argc, line.argv) {
+    checkOutputPath(file_, "--json (its manifest " + file_ + ")");
+  }
+  ~RunManifest() {
+    if (!started_ || ended_) return;
+    try {
+      manifest_.write(file_, "failed");
+    } catch (...) {  // the run's own error is the one to report
+    }
+  }
+  RunManifest(const RunManifest&) = delete;
+  RunManifest& operator=(const RunManifest&) = delete;
+
+  const std::string& file() const { return file_; }
+  annevo::run::Manifest& manifest() { return manifest_; }
+  void start() {
+    if (file_.empty()) return;
+    manifest_.write(file_, "running");
+    started_ = true;
+  }
+  void finish() {
+    if (!started_) return;
+    manifest_.write(file_, "finished");
+    ended_ = true;
+  }
+
+ private:
+  std::string file_;
+  annevo::run::Manifest manifest_;
+  bool started_ = false, ended_ = false;
+};
 
 // --- progress on stderr, only when stdout (and stderr) are a terminal --------------
 
@@ -149,6 +203,7 @@ struct BenchmarkCommand {
   std::vector<std::string> params;  // NAME=VALUE
   std::string jsonOut;
   std::string winnersDir;
+  CommandLine line;
 };
 
 void benchmark(const BenchmarkCommand& o) {
@@ -166,9 +221,12 @@ void benchmark(const BenchmarkCommand& o) {
   checkOutputPath(o.jsonOut, "--json");
   const std::vector<tasks::BenchmarkJob> jobs{{b.task.get(), b.runConfig(threads), {}}};
   if (!cluster.root()) return distributed::serveRuns(cluster, jobs, threads);  // an MPI worker rank
+  RunManifest manifest(o.jsonOut, o.line);
   if (!o.winnersDir.empty()) {
     annevo::createOutputFolder(o.winnersDir, "--save-winners");
   }
+  manifest.manifest().setSeed(b.setting.seed);
+  manifest.start();
 
   std::vector<tasks::RunResult> results;
   {
@@ -226,6 +284,7 @@ void benchmark(const BenchmarkCommand& o) {
           std::filesystem::proximate(o.winnersDir, std::filesystem::absolute(o.jsonOut).parent_path()).generic_string();
     writeText(o.jsonOut, j.dump(2) + "\n", "--json");
   }
+  manifest.finish();
 }
 
 // --- annevo experiment ------------------------------------------------------------
@@ -241,6 +300,7 @@ struct ExperimentCommand {
   std::string markdownOut;
   std::string reuseFile;   // --reuse: an earlier --json output whose matching runs are copied
   bool checkOnly = false;  // --check: validate the file, run nothing
+  CommandLine line;
 };
 
 void experiment(const ExperimentCommand& o) {
@@ -257,6 +317,12 @@ void experiment(const ExperimentCommand& o) {
     checkNotInput(out, flag, o.reuseFile, "the --reuse file (it is rewritten after every row)");
   }
   const tasks::ReusedRuns reused = o.reuseFile.empty() ? tasks::ReusedRuns() : tasks::ReusedRuns(o.reuseFile);
+  std::optional<RunManifest> manifest;  // rank 0's
+  if (cluster.root() && !o.checkOnly) {
+    manifest.emplace(o.jsonOut, o.line);
+    checkNotInput(manifest->file(), "--json (its manifest)", o.file, "the experiment file");
+    checkNotInput(manifest->file(), "--json (its manifest)", o.reuseFile, "the --reuse file");
+  }
 
   const std::vector<tasks::Benchmark> rows = tasks::prepareRows(ex);  // every row checked before any runs
   if (o.checkOnly) {
@@ -282,6 +348,12 @@ void experiment(const ExperimentCommand& o) {
     jobs.push_back(std::move(job));
   }
   if (!cluster.root()) return distributed::serveRuns(cluster, jobs, threads);  // an MPI worker rank
+  manifest->manifest().addFile("experiment", o.file);
+  if (reused.active()) manifest->manifest().addFile("reuse", reused.file(), reused.sha256());
+  std::vector<std::uint64_t> seeds;  // one per row
+  for (const tasks::Benchmark& row : rows) seeds.push_back(row.setting.seed);
+  manifest->manifest().setSeeds(seeds);
+  manifest->start();
 
   const std::vector<std::string> header = tasks::tableHeader(ex);
   const std::size_t ours = ex.columns.size();
@@ -336,11 +408,12 @@ void experiment(const ExperimentCommand& o) {
              std::filesystem::path(reused.file()).filename().string() + "` (`--reuse`).";
     writeText(o.markdownOut, tasks::experimentMarkdown(ex, table, note), "--markdown");
   }
+  manifest->finish();
 }
 
 }  // namespace
 
-void registerEvoCommands(CLI::App& app) {
+void registerEvoCommands(CLI::App& app, int argc, const char* const* argv) {
   // annevo algorithms
   {
     auto asJson = std::make_shared<bool>(false);
@@ -354,6 +427,7 @@ void registerEvoCommands(CLI::App& app) {
     CLI::App* sub = app.add_subcommand(
         "benchmark", "Run an algorithm N times on a task; print min, max, mean, median evaluations to solve");
     auto o = std::make_shared<BenchmarkCommand>(*sub);
+    o->line = {argc, argv};
     sub->add_option("--param", o->params, "Algorithm parameter NAME=VALUE (repeatable)");
     sub->add_option("--json", o->jsonOut, "Write runs and summary as JSON to this file")->check(cli::fileName());
     sub->add_option("--save-winners", o->winnersDir,
@@ -367,6 +441,7 @@ void registerEvoCommands(CLI::App& app) {
     CLI::App* sub =
         app.add_subcommand("experiment", "Run an experiment file (a thesis table) and compare with the thesis");
     auto o = std::make_shared<ExperimentCommand>(*sub);
+    o->line = {argc, argv};
     sub->add_option("file", o->file, "Experiment file (JSON, docs/experiments.md)")->required()->check(cli::fileName());
     sub->add_option("--json", o->jsonOut, "Write every row's runs and summary as JSON to this file")
         ->check(cli::fileName());

@@ -10,7 +10,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Print the help of every command");
   annevo::tool::registerNetCommands(app);
-  annevo::tool::registerEvoCommands(app);
+  annevo::tool::registerEvoCommands(app, argc, argv);
   annevo::tool::registerReportCommand(app);
   // Started by mpirun: benchmark and experiment spread their runs over the
   // ranks (docs/cluster.md); every other command runs on rank 0 alone.
