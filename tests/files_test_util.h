@@ -12,6 +12,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -81,6 +83,19 @@ inline CommandResult runCommand(const std::string& command) {
   const int status = p ? pclose(p) : -1;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+#ifdef SWARMSIM_EXE
+// The built swarmsim with `args` (a shell command line), under runCommand.
+inline CommandResult swarmsim(const std::string& args) { return runCommand(std::string(SWARMSIM_EXE) + " " + args); }
+#endif
+
+// A file's bytes ("" when it cannot be read).
+inline std::string contentOf(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 // The names in folder `dir`, sorted (to see that no temporary file is left).

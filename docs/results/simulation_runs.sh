@@ -38,4 +38,5 @@ for scen in food_gathering wall_following obstacle_avoidance; do
     done
   done
 done
-xargs -P 2 -L 1 sh -c "\"$BUILD/src/sim/swarmsim\" \"\$0\" --seconds $SECONDS_SIM --seed \"\$2\" --output \"\$1\" --quiet" < "$jobs"
+# --force: a re-run into the same OUT_DIR replaces its runs.
+xargs -P 2 -L 1 sh -c "\"$BUILD/src/sim/swarmsim\" \"\$0\" --seconds $SECONDS_SIM --seed \"\$2\" --output \"\$1\" --quiet --force" < "$jobs"

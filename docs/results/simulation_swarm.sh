@@ -11,9 +11,10 @@ OUT=$2
 SECONDS_SIM=${3:-3600}
 SRC=$(cd "$(dirname "$0")/../.." && pwd)
 mkdir -p "$OUT"
+# --force: a re-run into the same OUT_DIR replaces its runs.
 for seed in 1 2 3 4 5; do echo "$seed"; done |
   xargs -P 2 -I{} "$BUILD/src/sim/swarmsim" "$SRC/scenarios/swarm_food_gathering.xml" --seconds "$SECONDS_SIM" \
-    --seed {} --output "$OUT/{}" --quiet
+    --seed {} --output "$OUT/{}" --quiet --force
 python3 - "$OUT" <<'PY'
 import csv, statistics, sys
 from pathlib import Path

@@ -9,6 +9,7 @@
 #include <numeric>
 
 #include "ann/nn_io.h"
+#include "annevo/csv.h"
 #include "annevo/number_text.h"
 #include "evo/factory.h"
 
@@ -194,8 +195,11 @@ void RobotController::openLogs() {
     } catch (const annevo::UserError& e) {
       throw paramError("output", "a writable folder whose parent exists (" + std::string(e.what()) + ")", c.output);
     }
+    // The headers are on disk before the first row: a killed run leaves files a CSV reader takes.
     evalLog_.stream() << "robot,evaluation,generation,phase,fitness,neurons,links,time\n";
     genLog_.stream() << "robot,generation,evaluations,best,mean,median,bestSoFar,time\n";
+    evalLog_.flush();
+    genLog_.flush();
   }
 }
 
@@ -336,7 +340,7 @@ void RobotController::noteEvaluation(double f, const ann::RTNN& evaluated) {
 
 void RobotController::logEvaluation(double fitness, const char* phase, std::size_t generation, const ann::RTNN& net) {
   if (!evalLog_.isOpen()) return;
-  evalLog_.stream() << robotName() << ',' << evaluation_ << ',' << generation << ',' << phase << ','
+  evalLog_.stream() << annevo::csvField(robotName()) << ',' << evaluation_ << ',' << generation << ',' << phase << ','
                     << annevo::numberText(fitness) << ',' << net.neuroncount() << ',' << net.linkcount() << ','
                     << annevo::numberText(endTime()) << '\n';
   evalLog_.flush();  // a run may end at any evaluation (requestStop)
@@ -351,9 +355,10 @@ void RobotController::logGeneration(std::size_t generation) {
   const std::size_t n = s.size();
   const double median = n % 2 ? s[n / 2] : (s[n / 2 - 1] + s[n / 2]) / 2.0;
   if (!genLog_.isOpen()) return;
-  genLog_.stream() << robotName() << ',' << generation << ',' << evaluation_ << ',' << annevo::numberText(s.back())
-                   << ',' << annevo::numberText(mean) << ',' << annevo::numberText(median) << ','
-                   << annevo::numberText(bestFitness_) << ',' << annevo::numberText(endTime()) << '\n';
+  genLog_.stream() << annevo::csvField(robotName()) << ',' << generation << ',' << evaluation_ << ','
+                   << annevo::numberText(s.back()) << ',' << annevo::numberText(mean) << ','
+                   << annevo::numberText(median) << ',' << annevo::numberText(bestFitness_) << ','
+                   << annevo::numberText(endTime()) << '\n';
   genLog_.flush();
   evalLog_.flush();
 }

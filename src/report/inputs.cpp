@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "ann/nn_io.h"
+#include "annevo/csv.h"
 #include "annevo/error.h"
 #include "annevo/files.h"
 #include "annevo/number_text.h"
@@ -68,61 +69,18 @@ double CsvTable::number(std::size_t r, std::size_t c) const {
 CsvTable parseCsv(const std::string& text, const std::string& file) {
   CsvTable t;
   t.file = file;
-  std::vector<std::string> record;
-  std::string field;
-  bool quoted = false, fieldStarted = false;
-  int line = 1, recordLine = 1;
-  auto endRecord = [&] {
-    record.push_back(field);
-    field.clear();
-    fieldStarted = false;
+  for (annevo::CsvRecord& record : annevo::parseCsvRecords(text, file)) {
     if (t.header.empty()) {
-      t.header = record;
-    } else if (record.size() != t.header.size()) {
-      throw UserError("a row of " + std::to_string(record.size()) + " fields; expected " +
+      t.header = std::move(record.fields);
+    } else if (record.fields.size() != t.header.size()) {
+      throw UserError("a row of " + std::to_string(record.fields.size()) + " fields; expected " +
                           std::to_string(t.header.size()) + " as in the header",
-                      file, recordLine);
+                      file, record.line);
     } else {
-      t.rows.push_back(record);
-      t.lines.push_back(recordLine);
-    }
-    record.clear();
-  };
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (quoted) {
-      if (c == '"') {
-        if (i + 1 < text.size() && text[i + 1] == '"') {
-          field += '"';
-          ++i;
-        } else {
-          quoted = false;
-        }
-      } else {
-        if (c == '\n') ++line;
-        field += c;
-      }
-      continue;
-    }
-    if (c == '"') {
-      if (!field.empty()) throw UserError("a quote inside an unquoted field (RFC 4180)", file, line);
-      quoted = fieldStarted = true;
-    } else if (c == ',') {
-      record.push_back(field);
-      field.clear();
-      fieldStarted = true;
-    } else if (c == '\n' || c == '\r') {
-      if (c == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
-      endRecord();
-      recordLine = ++line;
-    } else if (c == '\0') {
-      throw UserError("binary data (a NUL byte); expected a CSV text file", file, line);
-    } else {
-      field += c;
+      t.rows.push_back(std::move(record.fields));
+      t.lines.push_back(record.line);
     }
   }
-  if (quoted) throw UserError("a quoted field is not closed", file, recordLine);
-  if (!field.empty() || fieldStarted || !record.empty()) endRecord();
   if (t.header.empty()) throw UserError("empty file; expected a CSV header line", file);
   return t;
 }

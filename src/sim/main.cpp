@@ -43,6 +43,7 @@
 #include <sstream>
 #include <thread>
 
+#include "annevo/csv.h"
 #include "annevo/error.h"
 #include "annevo/files.h"
 #include "annevo/number_text.h"
@@ -86,6 +87,7 @@ struct Options {
   std::vector<std::string> screenshotEvery;
   std::uint64_t sceneEvery = 0;
   bool gui = false, quiet = false, rays = false;
+  bool force = false;  // --force: write into a non-empty --output folder
   bool ros = false;
   double rosTimeout = 10;
   unsigned workers = 1;          // --workers: seeds at once, or offline evaluation processes
@@ -146,7 +148,8 @@ class Trace {
     std::ostream& out = out_.stream();
     for (sim::Robot* r : s.gameManager().robots()) {
       const sim::Pose p = r->pose();
-      out << s.time() << ',' << r->name() << ',' << p.x << ',' << p.y << ',' << p.z << ',' << p.yaw << '\n';
+      out << s.time() << ',' << annevo::csvField(r->name()) << ',' << p.x << ',' << p.y << ',' << p.z << ',' << p.yaw
+          << '\n';
     }
   }
   void commit() { out_.commit(); }
@@ -225,7 +228,7 @@ int run(const Options& o) {
   const std::uint64_t seed = o.seed.value_or(scenario.world.seed);
   const std::string outputDir = o.output.empty() ? defaultOutputDir(seed) : o.output;
   if (o.output.empty()) annevo::createOutputFolder("runs", "the default output folder");
-  annevo::createOutputFolder(outputDir, "--output");
+  sim::createRunFolder(outputDir, "--output", o.force);
   checkOutputFile(o.trace, "--trace");  // after the output folder, which may hold them
   checkOutputFile(o.screenshot, "--screenshot");
   if (!everyDir.empty()) annevo::createOutputFolder(everyDir, "--screenshot-every");
@@ -283,6 +286,7 @@ int run(const Options& o) {
     if (!o.quiet) std::fprintf(stderr, "swarmsim: plugin %s sha256 %s\n", p.path.c_str(), p.sha256.c_str());
   }
   for (const auto& [role, path] : simulation.inputFiles()) manifest.addFile(role, path);
+  catchInterrupts();  // from when the manifest says "running": a signal ends the run before its first tick too
   manifest.write(manifestFile, "running");
   if (o.rays) simulation.recordRays(true);
 #ifdef SWARMSIM_HAVE_ROS
@@ -322,7 +326,6 @@ int run(const Options& o) {
   // In the window, about real time: enough ticks per frame for 1/60 s.
   const std::uint64_t perFrame = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround((1.0 / 60) / dt)));
   std::uint64_t done = 0;
-  catchInterrupts();
   // An error during the run still leaves a manifest that says so.
   struct FailedRun {
     annevo::run::Manifest& manifest;
@@ -435,6 +438,9 @@ int main(int argc, char** argv) {
   app.add_option("--output", o.output,
                  "The run's output folder, handed to plugins; its parent must exist (default: runs/DATE-TIME-seedS)")
       ->check(annevo::cli::fileName());
+  app.add_flag("--force", o.force,
+               "Write into a non-empty --output folder (an earlier run's files of the same names are replaced, "
+               "others stay)");
   app.add_option("--trace", o.trace, "Write every robot's pose each tick as CSV (time,robot,x,y,z,yaw)")
       ->check(annevo::cli::fileName());
   app.add_flag("--gui", o.gui, "Open a window (orbit camera: drag to rotate, wheel to zoom)");
@@ -498,7 +504,7 @@ int main(int argc, char** argv) {
     o.rosTimeout = n.getDouble("ros_timeout");
     if (!seeds.empty()) {
       if (o.output.empty()) throw annevo::UserError("--seeds needs --output DIR (every seed runs into DIR/seed-K)");
-      return sim::runSeeds(argc, argv, seeds, o.output, o.workers);
+      return sim::runSeeds(argc, argv, seeds, o.output, o.workers, o.force);
     }
     return run(o);
   }));

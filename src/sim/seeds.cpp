@@ -122,14 +122,35 @@ std::vector<std::string> seedCommand(int argc, const char* const* argv, std::uin
   return out;
 }
 
-int runSeeds(int argc, const char* const* argv, const std::string& seedsText, const std::string& dir,
-             unsigned workers) {
+void createRunFolder(const std::string& path, const std::string& what, bool force) {
+  annevo::createOutputFolder(path, what);
+  if (force) return;
+  std::error_code ec;
+  std::size_t entries = 0;
+  std::string first;
+  for (auto it = std::filesystem::directory_iterator(path, ec); !ec && it != std::filesystem::directory_iterator();
+       it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (entries++ == 0 || name < first) first = name;
+  }
+  if (ec) throw annevo::UserError(what + ": cannot list the folder: " + ec.message(), path);
+  if (entries > 0)
+    throw annevo::UserError(what + ": the folder is not empty (" + std::to_string(entries) +
+                                (entries == 1 ? " entry" : " entries") + ", e.g. " + first +
+                                ": an earlier run?); expected a new or empty folder, or --force to write into it "
+                                "(files of the same names are replaced, the others stay)",
+                            path);
+}
+
+int runSeeds(int argc, const char* const* argv, const std::string& seedsText, const std::string& dir, unsigned workers,
+             bool force) {
   const std::vector<std::uint64_t> seeds = parseSeeds(seedsText);
   distributed::Cluster& cluster = distributed::Cluster::current();
   if (cluster.distributed() && workers > 1)
     throw annevo::UserError("--workers " + std::to_string(workers) +
                             ": in an MPI job every rank runs one seed at a time; expected no --workers (or 1)");
-  if (cluster.root()) annevo::createOutputFolder(dir, "--output");  // its parent must exist (docs/files.md)
+  // Its parent must exist (docs/files.md); with --force the seeds get it too.
+  if (cluster.root()) createRunFolder(dir, "--output", force);
   auto runOne = [&](const std::string& seedText) {
     const std::uint64_t seed = std::stoull(seedText);
     return std::to_string(waitFor(startSeed(argc, argv, seed, dir)));

@@ -25,6 +25,14 @@ std::vector<std::uint64_t> parseSeeds(const std::string& text);
 // The command line of seed `seed`'s run (see above).
 std::vector<std::string> seedCommand(int argc, const char* const* argv, std::uint64_t seed, const std::string& dir);
 
-int runSeeds(int argc, const char* const* argv, const std::string& seeds, const std::string& dir, unsigned workers);
+// annevo::createOutputFolder for the folder of a new run: an existing folder
+// must also be empty unless `force`; UserError naming the folder, one of its
+// entries and --force otherwise.
+void createRunFolder(const std::string& path, const std::string& what, bool force);
+
+// `dir` must be new or empty unless `force` (--force, which the seeds' own
+// command lines keep).
+int runSeeds(int argc, const char* const* argv, const std::string& seeds, const std::string& dir, unsigned workers,
+             bool force);
 
 }  // namespace sim

@@ -26,16 +26,11 @@ namespace {
 
 using Result = annevo::test::CommandResult;
 
-Result swarmsim(const std::string& args) { return annevo::test::runCommand(std::string(SWARMSIM_EXE) + " " + args); }
+using annevo::test::swarmsim;
 
 const std::string kArena = std::string(ANNEVO_SOURCE_DIR) + "/scenarios/epuck_arena.xml";
 
-std::string contentOf(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using annevo::test::contentOf;
 
 }  // namespace
 

@@ -153,7 +153,8 @@ TEST(PluginTrust, APathOutsideTheTrustedFoldersNeedsAllowPlugin) {
   const fs::path sub = dir / "scenarios";
   fs::create_directories(sub);
   fs::copy_file(SIM_TEST_PLUGIN, dir / "libdrive.so");
-  const std::string out = " --output " + shellQuote((dir / "out").string());
+  // Every run that loads the plugin writes into the same folder.
+  const std::string out = " --force --output " + shellQuote((dir / "out").string());
   for (const std::string& path : {(dir / "libdrive.so").string(), std::string("../libdrive.so")}) {
     SCOPED_TRACE(path);
     const fs::path scenario = writeScenario(sub, "<Plugin name=\"" + path + "\"/>");
