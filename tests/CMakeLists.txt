@@ -71,6 +71,10 @@ endif()
 # The CLI tests run the built annevo binary.
 if(TARGET test_tools AND TARGET annevo)
   add_dependencies(test_tools annevo)
+  # annevo experiment killed with SIGKILL at 10 random moments and resumed: the bytes of an uninterrupted run.
+  add_test(NAME experiment_resume COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/experiment_resume.py
+                                          ${PROJECT_BINARY_DIR} 10)
+  set_tests_properties(experiment_resume PROPERTIES LABELS tools TIMEOUT 300)
 endif()
 if(TARGET test_export AND TARGET annevo)
   add_dependencies(test_export annevo)

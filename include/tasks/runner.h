@@ -130,10 +130,13 @@ struct PendingRun {
   std::size_t run = 0;
 };
 class RunExecutor;
+//
+// `runDone(j, result)`, when given, is called (serialised) for every run of
+// job j that ran to its end (result.run is its index), before jobDone.
 std::vector<std::vector<RunResult>> runBenchmarks(
     const std::vector<BenchmarkJob>& jobs, unsigned threads, const ProgressCallback& progress = {},
     const std::function<void(std::size_t job, const std::vector<RunResult>&)>& jobDone = {},
-    RunExecutor* executor = nullptr);
+    RunExecutor* executor = nullptr, const std::function<void(std::size_t job, const RunResult& result)>& runDone = {});
 
 // Run `p.run` of job `p.job` exactly as runBenchmarks does it (the run's
 // derived seed, the job's cap and generalization), evaluating its batches on

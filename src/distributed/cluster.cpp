@@ -29,7 +29,7 @@ bool startedByLauncher() {
 void stoppedHandler(int sig) {
   static const char message[] =
       "annevo: the MPI job was stopped before its end (a rank died, or the job was cancelled): its outputs are "
-      "incomplete (no Markdown table; a --json file says \"complete\": false and can be continued with --reuse)\n";
+      "incomplete (no Markdown table; a --json file says \"complete\": false and can be continued with --resume)\n";
   const ssize_t ignored = ::write(STDERR_FILENO, message, sizeof message - 1);
   (void)ignored;
   ::signal(sig, SIG_DFL);

@@ -312,7 +312,8 @@ class ThreadExecutor final : public RunExecutor {
 
 std::vector<std::vector<RunResult>> runBenchmarks(
     const std::vector<BenchmarkJob>& jobs, unsigned threadCount, const ProgressCallback& progress,
-    const std::function<void(std::size_t, const std::vector<RunResult>&)>& jobDone, RunExecutor* executor) {
+    const std::function<void(std::size_t, const std::vector<RunResult>&)>& jobDone, RunExecutor* executor,
+    const std::function<void(std::size_t, const RunResult&)>& runDone) {
   std::vector<PendingRun> pending;  // job-major
   std::vector<std::vector<RunResult>> results(jobs.size());
   for (std::size_t j = 0; j < jobs.size(); ++j) {
@@ -351,6 +352,7 @@ std::vector<std::vector<RunResult>> runBenchmarks(
     const std::size_t j = pending[k].job;
     results[j][pending[k].run] = std::move(result);
     ++state.runsDone;
+    if (runDone) runDone(j, results[j][pending[k].run]);
     if (--remaining[j] == 0 && jobDone) jobDone(j, results[j]);
     if (progress) progress(state);
   };

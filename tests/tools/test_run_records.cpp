@@ -99,3 +99,68 @@ TEST(RunManifest, AManifestThatCannotBeWrittenIsRefusedBeforeAnyRun) {
 }
 
 }  // namespace
+
+// --resume continues only the experiment and build that wrote the file.
+TEST(ExperimentResume, AFileOfAnotherExperimentOrACompleteOneIsRefused) {
+  const fs::path dir = scratch("resume_refused");
+  std::ofstream(dir / "exp.json") << kExperiment;
+  const std::string exp = (dir / "exp.json").string();
+  ASSERT_EQ(runAnnevo("experiment " + exp + " --json " + (dir / "done.json").string()).exitCode, 0);
+  const json done = json::parse(readFile(dir / "done.json"));
+  EXPECT_FALSE(done.contains("resume"));  // the complete file is the file of an uninterrupted run
+  Result r = runAnnevo("experiment " + exp + " --resume " + (dir / "done.json").string());
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("done.json: --resume: the experiment is complete"), std::string::npos) << r.output;
+
+  // A partial file as an interrupted run leaves it: row 1's runs 0 and 2 finished.
+  json partial = done;
+  partial["complete"] = false;
+  partial["rows"] = json::array();
+  json runs = json::array();
+  for (int k : {0, 2}) {
+    json run = done["rows"][1]["runs"][k];
+    run["row"] = 1;
+    run["run"] = k;
+    run["cpu_seconds"] = 0.5;
+    runs.push_back(run);
+  }
+  const json ownManifest = json::parse(readFile(dir / "done.manifest.json"));
+  json settings = json::array({done["rows"][0]["setting"], done["rows"][1]["setting"]});
+  partial["resume"] = {{"git_commit", ownManifest["gitCommit"]}, {"settings", settings}, {"runs", runs}};
+  auto write = [&](const json& j) { std::ofstream(dir / "partial.json") << j.dump(2); };
+  write(partial);
+  r = runAnnevo("experiment " + exp + " --resume " + (dir / "partial.json").string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("--resume: 2 of 6 runs finished before"), std::string::npos) << r.output;
+  json resumed = json::parse(readFile(dir / "partial.json"));
+  json expected = done;
+  for (json* j : {&resumed, &expected})
+    for (json& row : (*j)["rows"]) row.erase("timing");
+  EXPECT_EQ(resumed, expected);
+  EXPECT_EQ(json::parse(readFile(dir / "partial.manifest.json"))["files"][1]["role"], "resume");
+
+  // Other flags (--runs), a tampered seed, another build, --reuse beside it.
+  write(partial);
+  r = runAnnevo("experiment " + exp + " --runs 4 --resume " + (dir / "partial.json").string());
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("was written for another experiment: row 0's setting differs"), std::string::npos)
+      << r.output;
+  json tampered = partial;
+  tampered["resume"]["runs"][0]["seed"] = 12345;
+  write(tampered);
+  r = runAnnevo("experiment " + exp + " --resume " + (dir / "partial.json").string());
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("resume.runs[0]: seed 12345 is not the seed of row 1 run 0"), std::string::npos) << r.output;
+  json foreign = partial;
+  foreign["resume"]["git_commit"] = "0123abc";
+  write(foreign);
+  r = runAnnevo("experiment " + exp + " --resume " + (dir / "partial.json").string());
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("written by the build of commit 0123abc"), std::string::npos) << r.output;
+  r = runAnnevo("experiment " + exp + " --resume " + (dir / "partial.json").string() + " --reuse " +
+                (dir / "done.json").string());
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  r = runAnnevo("experiment " + exp + " --resume " + (dir / "missing.json").string());
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("missing.json"), std::string::npos) << r.output;
+}

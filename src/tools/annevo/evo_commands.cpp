@@ -33,6 +33,7 @@
 #include "evo/factory.h"
 #include "manifest.h"
 #include "tasks/experiment.h"
+#include "tasks/resume.h"
 #include "tasks/runner.h"
 
 namespace annevo::tool {
@@ -299,29 +300,34 @@ struct ExperimentCommand {
   std::string jsonOut;
   std::string markdownOut;
   std::string reuseFile;   // --reuse: an earlier --json output whose matching runs are copied
+  std::string resumeFile;  // --resume: the --json output of an interrupted run of this experiment
   bool checkOnly = false;  // --check: validate the file, run nothing
   CommandLine line;
 };
 
 void experiment(const ExperimentCommand& o) {
+  // --resume OUT.json without --json continues into OUT.json.
+  const std::string jsonOut = o.jsonOut.empty() ? o.resumeFile : o.jsonOut;
   const annevo::ParamMap overrides = o.runs.given();
   distributed::Cluster& cluster = distributed::Cluster::current();
   const unsigned threads =
       distributed::threadsPerRank(cluster, static_cast<unsigned>(o.threads.parse().getInt("threads")));
   o.runs.parse();  // checks --runs before the file is read
   const tasks::Experiment ex = tasks::readExperiment(o.file, overrides);
-  checkOutputPath(o.jsonOut, "--json");
+  checkOutputPath(jsonOut, "--json");
   checkOutputPath(o.markdownOut, "--markdown");
-  for (const auto& [out, flag] : {std::pair{o.jsonOut, "--json"}, std::pair{o.markdownOut, "--markdown"}}) {
+  for (const auto& [out, flag] : {std::pair{jsonOut, "--json"}, std::pair{o.markdownOut, "--markdown"}}) {
     checkNotInput(out, flag, o.file, "the experiment file");
     checkNotInput(out, flag, o.reuseFile, "the --reuse file (it is rewritten after every row)");
   }
+  checkNotInput(o.markdownOut, "--markdown", o.resumeFile, "the --resume file");
   const tasks::ReusedRuns reused = o.reuseFile.empty() ? tasks::ReusedRuns() : tasks::ReusedRuns(o.reuseFile);
   std::optional<RunManifest> manifest;  // rank 0's
   if (cluster.root() && !o.checkOnly) {
-    manifest.emplace(o.jsonOut, o.line);
+    manifest.emplace(jsonOut, o.line);
     checkNotInput(manifest->file(), "--json (its manifest)", o.file, "the experiment file");
     checkNotInput(manifest->file(), "--json (its manifest)", o.reuseFile, "the --reuse file");
+    checkNotInput(manifest->file(), "--json (its manifest)", o.resumeFile, "the --resume file");
   }
 
   const std::vector<tasks::Benchmark> rows = tasks::prepareRows(ex);  // every row checked before any runs
@@ -337,10 +343,21 @@ void experiment(const ExperimentCommand& o) {
   std::vector<tasks::BenchmarkJob> jobs;
   std::vector<std::size_t> reusedOf(rows.size(), 0);
   std::size_t reusedTotal = 0, runsTotal = 0;
+  // Per row, the runs finished so far (by run index): recorded in the --json
+  // file after every run (tasks/resume.h), and read back by --resume.
+  tasks::FinishedRuns finished(rows.size());
+  if (!o.resumeFile.empty() && cluster.root()) finished = tasks::readResume(o.resumeFile, ex, rows);
+  std::size_t resumedTotal = 0;
   for (std::size_t r = 0; r < rows.size(); ++r) {
+    finished[r].resize(rows[r].setting.runs);
     tasks::BenchmarkJob job{rows[r].task.get(), rows[r].runConfig(threads), {}};
+    if (!o.resumeFile.empty()) {
+      job.known = finished[r];
+      for (const auto& k : job.known) resumedTotal += k ? 1 : 0;
+    }
     if (reused.active()) {
       job.known = reused.knownRuns(rows[r]);
+      for (std::size_t k = 0; k < job.known.size() && k < finished[r].size(); ++k) finished[r][k] = job.known[k];
       for (const auto& k : job.known) reusedOf[r] += k ? 1 : 0;
     }
     reusedTotal += reusedOf[r];
@@ -350,6 +367,7 @@ void experiment(const ExperimentCommand& o) {
   if (!cluster.root()) return distributed::serveRuns(cluster, jobs, threads);  // an MPI worker rank
   manifest->manifest().addFile("experiment", o.file);
   if (reused.active()) manifest->manifest().addFile("reuse", reused.file(), reused.sha256());
+  if (!o.resumeFile.empty()) manifest->manifest().addFile("resume", o.resumeFile);
   std::vector<std::uint64_t> seeds;  // one per row
   for (const tasks::Benchmark& row : rows) seeds.push_back(row.setting.seed);
   manifest->manifest().setSeeds(seeds);
@@ -365,6 +383,9 @@ void experiment(const ExperimentCommand& o) {
     std::cout << "--reuse: " << reusedTotal << " of " << runsTotal << " runs copied from " << reused.file()
               << " (sha256 " << reused.sha256() << "; " << checked << " re-run and matched)\n";
   }
+  if (!o.resumeFile.empty())
+    std::cout << "--resume: " << resumedTotal << " of " << runsTotal << " runs finished before, copied from "
+              << o.resumeFile << "\n";
   if (!ex.title.empty()) std::cout << ex.title << "\n";
   if (!ex.source.empty()) std::cout << "(" << ex.source << ")\n";
   auto printLine = [&](const std::vector<std::string>& cells) {
@@ -375,10 +396,20 @@ void experiment(const ExperimentCommand& o) {
   printLine(header);
   std::cout.flush();
 
-  // With --json, the rows finished so far are written after every row (the
-  // file says "complete": false until the end), so an interrupted experiment
-  // can be continued with --reuse.
+  // With --json, the rows and runs finished so far are written after every
+  // run (the file says "complete": false until the end and holds the
+  // "resume" object), so an interrupted experiment continues with --resume.
   std::vector<std::optional<json>> rowsDone(rows.size());
+  auto writePartial = [&] {
+    if (jsonOut.empty()) return;
+    json partial = tasks::experimentJson(ex, rowsDone, false, reused);
+    partial["resume"] = tasks::resumeJson(rows, finished);
+    writeText(jsonOut, partial.dump(2) + "\n", "--json");
+  };
+  auto runDone = [&](std::size_t r, const tasks::RunResult& result) {
+    finished[r][result.run] = result;
+    writePartial();
+  };
   std::vector<std::vector<std::string>> table(rows.size());
   ProgressLine progress("");
   std::size_t printed = 0;
@@ -387,8 +418,7 @@ void experiment(const ExperimentCommand& o) {
                                              reused.active() ? std::optional<std::size_t>(reusedOf[r]) : std::nullopt);
     table[r] = std::move(done.cells);
     rowsDone[r] = std::move(done.json);
-    if (!o.jsonOut.empty())
-      writeText(o.jsonOut, tasks::experimentJson(ex, rowsDone, false, reused).dump(2) + "\n", "--json");
+    writePartial();
     if (printed < rows.size() && rowsDone[printed]) progress.clear();
     for (; printed < rows.size() && rowsDone[printed]; ++printed) printLine(table[printed]);
     std::cout.flush();
@@ -396,11 +426,10 @@ void experiment(const ExperimentCommand& o) {
   {
     std::optional<distributed::RunDispatcher> ranks;  // in an MPI job
     if (cluster.distributed()) ranks.emplace(cluster);
-    tasks::runBenchmarks(jobs, threads, progress.callback(), rowDone, ranks ? &*ranks : nullptr);  // rows: rowDone
+    tasks::runBenchmarks(jobs, threads, progress.callback(), rowDone, ranks ? &*ranks : nullptr, runDone);
   }
 
-  if (!o.jsonOut.empty())
-    writeText(o.jsonOut, tasks::experimentJson(ex, rowsDone, true, reused).dump(2) + "\n", "--json");
+  if (!jsonOut.empty()) writeText(jsonOut, tasks::experimentJson(ex, rowsDone, true, reused).dump(2) + "\n", "--json");
   if (!o.markdownOut.empty()) {
     std::string note;
     if (reused.active())
@@ -448,8 +477,15 @@ void registerEvoCommands(CLI::App& app, int argc, const char* const* argv) {
     sub->add_option("--markdown", o->markdownOut, "Write the table as Markdown to this file")->check(cli::fileName());
     sub->add_option("--reuse", o->reuseFile,
                     "Copy the runs an earlier --json output of this experiment already did (same settings and "
-                    "seeds), e.g. to go from 10 to 30 runs or to continue an interrupted experiment")
+                    "seeds), e.g. to go from 10 to 30 runs")
         ->check(cli::fileName());
+    CLI::Option* resume =
+        sub->add_option("--resume", o->resumeFile,
+                        "Continue an interrupted experiment from its --json output (written after every finished "
+                        "run): its runs are copied, the others run; the result is that of an uninterrupted run. "
+                        "Writes into that file unless --json names another")
+            ->check(cli::fileName());
+    resume->excludes(sub->get_option("--reuse"));
     sub->add_flag("--check", o->checkOnly, "Only check the file (keys, types, tasks, algorithms, parameters)");
     sub->callback([o] { experiment(*o); });
   }
