@@ -77,7 +77,7 @@ endif()
 
 if(ANNEVO_BUILD_SIM)
   pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
-  find_package(OpenSceneGraph REQUIRED COMPONENTS osg osgDB osgViewer osgGA osgUtil)
+  find_package(OpenSceneGraph REQUIRED COMPONENTS osg osgDB osgViewer osgGA osgUtil osgText)
 endif()
 
 # Libraries, lowest layer first (DESIGN.md: ann <- evo <- controllers <- components).

@@ -10,7 +10,9 @@
      To continue evolving from it instead, set evolve to true: the network
      seeds GNARL's first population. Runs as shipped:
        swarmsim scenarios/watch_saved_network.xml --seconds 60 --output runs/watch
-       xvfb-run -a swarmsim scenarios/watch_saved_network.xml --seconds 60 --gui -->
+       swarmsim scenarios/watch_saved_network.xml --seconds 60 --gui --output runs/watch-gui
+     The window runs at real time and closes after the 60 s (p pauses, s steps,
+     + and - change the speed); without a screen, prefix xvfb-run -a. -->
 <Scenario>
   <World timeStep="0.01" duration="60" seed="1"/>
   <Map width="0.8" length="0.8" floorColor="0.85 0.85 0.85" wallHeight="0.08" wallColor="brown">

@@ -343,19 +343,42 @@ int run(const Options& o) {
   } failedRun{manifest, manifestFile, simulation};
   std::optional<sim::OfflineSummary> offlineRun;
   if (offline) offlineRun = sim::runOffline(scenario, offlineName, *offline, o.workers, interruptSignal);
+#ifdef SWARMSIM_HAVE_RENDER
+  // The window's pace: a frame every perFrame ticks, at the window's speed
+  // (real time by default; keys in render.h). Paused, it only redraws.
+  auto nextFrame = std::chrono::steady_clock::now();
+  auto waitWhilePaused = [&] {
+    sim::Renderer::Controls& c = window->controls();
+    while (c.paused && c.steps == 0 && !interruptSignal) {
+      if (!window->frame()) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(16));
+    }
+    if (c.paused && c.steps > 0) --c.steps;
+    return true;
+  };
+#endif
   while (!offline && done < total && !simulation.gameManager().stopRequested() && !interruptSignal) {
+#ifdef SWARMSIM_HAVE_RENDER
+    if (window && !waitWhilePaused()) break;  // the window was closed
+#endif
     simulation.step();
     ++done;
     if (trace) trace->write(simulation);
     if (scene) scene->afterTick(simulation);
 #ifdef SWARMSIM_HAVE_RENDER
     if (every > 0 && done % static_cast<std::uint64_t>(every) == 0) snapshot();
-    if (window && done % perFrame == 0) {
+    if (window && (done % perFrame == 0 || window->controls().paused)) {
       if (!window->frame()) break;
-      // About real time: wait while the simulation is ahead of the clock.
-      const double ahead =
-          simulation.time() - std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (ahead > 0) std::this_thread::sleep_for(std::chrono::duration<double>(ahead));
+      const double speed = window->controls().speed;
+      const auto now = std::chrono::steady_clock::now();
+      if (speed > 0 && !window->controls().paused) {
+        nextFrame += std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+            std::chrono::duration<double>(static_cast<double>(perFrame) * dt / speed));
+        if (nextFrame < now - std::chrono::milliseconds(250)) nextFrame = now;  // behind: do not race to catch up
+        std::this_thread::sleep_until(nextFrame);
+      } else {
+        nextFrame = now;
+      }
     }
 #else
     (void)perFrame;
@@ -375,9 +398,7 @@ int run(const Options& o) {
   if (progress) std::fprintf(stderr, "\r%70s\r", "");
 #ifdef SWARMSIM_HAVE_RENDER
   if (!o.screenshot.empty()) pictures->writeScreenshot(o.screenshot);
-  if (window)
-    while (window->frame()) {
-    }
+  // The window closes when the run ends (--seconds, --steps, <World duration>).
 #endif
   if (trace) trace->commit();
   if (scene) scene->commit(simulation);

@@ -8,6 +8,10 @@
 // DISPLAY and fill undefined screen details with the default screen).
 #include "render.h"
 
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <osg/Geode>
 #include <osg/Geometry>
 #include <osg/Image>
@@ -18,12 +22,10 @@
 #include <osg/MatrixTransform>
 #include <osg/ShapeDrawable>
 #include <osgDB/WriteFile>
+#include <osgGA/GUIEventHandler>
 #include <osgGA/OrbitManipulator>
+#include <osgText/Text>
 #include <osgViewer/Viewer>
-
-#include <algorithm>
-#include <cstdlib>
-#include <filesystem>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -31,6 +33,52 @@
 #include "annevo/files.h"
 
 namespace sim {
+
+namespace {
+
+// The window's keys (render.h, Renderer::Controls).
+class KeyHandler : public osgGA::GUIEventHandler {
+ public:
+  explicit KeyHandler(Renderer::Controls& c) : c_(c) {}
+  bool handle(const osgGA::GUIEventAdapter& ea, osgGA::GUIActionAdapter&) override {
+    if (ea.getEventType() != osgGA::GUIEventAdapter::KEYDOWN) return false;
+    switch (ea.getKey()) {
+      case 'p':
+        c_.paused = !c_.paused;
+        c_.steps = 0;
+        return true;
+      case 's':
+      case 'n':
+        if (c_.paused) ++c_.steps;
+        return true;
+      case '+':
+      case '=':
+        c_.speed = c_.speed == 0 ? 0 : std::min(c_.speed * 2, 1024.0);
+        return true;
+      case '-':
+        c_.speed = c_.speed == 0 ? 1024.0 : std::max(c_.speed / 2, 1.0 / 64);
+        return true;
+      case '0':
+        c_.speed = 0;
+        return true;
+      default:
+        return false;
+    }
+  }
+
+ private:
+  Renderer::Controls& c_;
+};
+
+osg::ref_ptr<osgText::Text> makeText(float size, const osg::Vec4& color) {
+  osg::ref_ptr<osgText::Text> t = new osgText::Text;
+  t->setCharacterSize(size);
+  t->setColor(color);
+  t->setDataVariance(osg::Object::DYNAMIC);
+  return t;
+}
+
+}  // namespace
 
 struct Renderer::Impl {
   Simulation& sim;
@@ -45,6 +93,11 @@ struct Renderer::Impl {
   osg::ref_ptr<osg::DrawArrays> rayPrimitive;
   osg::ref_ptr<osg::Image> image;
   osg::Vec3d eye, center, up{0, 0, 1};
+  // The window's head-up display: clock and keys, and the robots' names.
+  Controls controls;
+  osg::ref_ptr<osgText::Text> clock;
+  osg::ref_ptr<osg::Geode> labels;
+  std::vector<osg::ref_ptr<osgText::Text>> names;
 
   Impl(Simulation& s, Mode m, RenderOptions o) : sim(s), mode(m), options(o) {}
 
@@ -207,15 +260,70 @@ struct Renderer::Impl {
       osg::ref_ptr<osgGA::OrbitManipulator> orbit = new osgGA::OrbitManipulator;
       orbit->setHomePosition(eye, center, up);
       viewer->setCameraManipulator(orbit.get());
+      viewer->addEventHandler(new KeyHandler(controls));
+      buildHud();
     }
     viewer->setSceneData(root.get());
     viewer->realize();
     if (!viewer->isRealized()) throw annevo::UserError("the OpenGL viewer could not be realized");
   }
 
+  // The corner text and a name above every robot (a window only).
+  void buildHud() {
+    osg::ref_ptr<osg::Camera> hud = new osg::Camera;
+    hud->setReferenceFrame(osg::Transform::ABSOLUTE_RF);
+    hud->setProjectionMatrixAsOrtho2D(0, options.width, 0, options.height);
+    hud->setViewMatrix(osg::Matrix::identity());
+    hud->setClearMask(GL_DEPTH_BUFFER_BIT);
+    hud->setRenderOrder(osg::Camera::POST_RENDER);
+    hud->setAllowEventFocus(false);
+    osg::ref_ptr<osg::Geode> g = new osg::Geode;
+    g->getOrCreateStateSet()->setMode(GL_LIGHTING, osg::StateAttribute::OFF);
+    clock = makeText(18, osg::Vec4(0.05, 0.05, 0.1, 1));
+    clock->setPosition(osg::Vec3(10, options.height - 26, 0));
+    g->addDrawable(clock.get());
+    hud->addChild(g.get());
+    root->addChild(hud.get());
+    labels = new osg::Geode;
+    labels->getOrCreateStateSet()->setMode(GL_LIGHTING, osg::StateAttribute::OFF);
+    labels->getOrCreateStateSet()->setMode(GL_DEPTH_TEST, osg::StateAttribute::OFF);
+    root->addChild(labels.get());
+  }
+
+  void syncHud() {
+    char text[160];
+    const char* speed = controls.speed == 0 ? "as fast as possible" : nullptr;
+    char speedText[32];
+    if (!speed) {
+      std::snprintf(speedText, sizeof speedText, "%gx real time", controls.speed);
+      speed = speedText;
+    }
+    std::snprintf(text, sizeof text, "t = %.2f s   %s%s\np: pause   s: one tick   + -: speed   0: fastest", sim.time(),
+                  speed, controls.paused ? "   PAUSED" : "");
+    clock->setText(text);
+    const auto robots = sim.gameManager().robots();
+    while (names.size() < robots.size()) {
+      names.push_back(makeText(16, osg::Vec4(0.1, 0.1, 0.1, 1)));
+      names.back()->setAxisAlignment(osgText::Text::SCREEN);
+      names.back()->setCharacterSizeMode(osgText::Text::SCREEN_COORDS);
+      names.back()->setAlignment(osgText::Text::CENTER_BOTTOM);
+      labels->addDrawable(names.back().get());
+    }
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (i >= robots.size()) {
+        names[i]->setText("");
+        continue;
+      }
+      const Pose p = robots[i]->pose();
+      names[i]->setText(robots[i]->name());
+      names[i]->setPosition(osg::Vec3(p.x, p.y, p.z + 0.06));
+    }
+  }
+
   bool frame() {
     if (viewer->done()) return false;
     sync();
+    if (clock) syncHud();
     if (mode == Mode::Offscreen) viewer->getCamera()->setViewMatrixAsLookAt(eye, center, up);
     viewer->frame();
     return !viewer->done();
@@ -230,6 +338,8 @@ Renderer::Renderer(Simulation& simulation, Mode mode, RenderOptions options)
 Renderer::~Renderer() = default;
 
 bool Renderer::frame() { return impl_->frame(); }
+
+Renderer::Controls& Renderer::controls() { return impl_->controls; }
 
 void Renderer::writeScreenshot(const std::string& file) {
   if (impl_->mode != Mode::Offscreen)

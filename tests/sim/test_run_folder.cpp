@@ -148,3 +148,18 @@ TEST(RunFolder, ARunKilledBeforeItsFirstRowLeavesParseableLogs) {
     EXPECT_TRUE(t.has("robot")) << file;
   }
 }
+
+// --gui runs the requested length and exits (under Xvfb, as
+// scenarios/watch_saved_network.xml shows), leaving complete outputs.
+TEST(RunFolder, TheWindowEndsWithTheRunUnderXvfb) {
+  if (annevo::test::runCommand("which xvfb-run").code != 0) GTEST_SKIP() << "no xvfb-run";
+  Folder dir;
+  const std::string scenario = std::string(ANNEVO_SOURCE_DIR) + "/scenarios/watch_saved_network.xml";
+  const Result r = annevo::test::runCommand("xvfb-run -a " + std::string(SWARMSIM_EXE) + " " + scenario +
+                                            " --steps 30 --gui --output " + dir.file("run"));
+  ASSERT_EQ(r.code, 0) << r.output;  // runCommand's timeout gives 124 for a window that stays open
+  EXPECT_NE(r.output.find("swarmsim: 30 ticks"), std::string::npos) << r.output;
+  EXPECT_NE(contentOf(dir.file("run/manifest.json")).find("\"ended\": \"finished\""), std::string::npos);
+  const report::CsvTable log = report::parseCsv(contentOf(dir.file("run/watcher/evaluations.csv")), "evaluations.csv");
+  EXPECT_TRUE(log.has("fitness"));
+}
