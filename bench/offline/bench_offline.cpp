@@ -16,11 +16,11 @@
 // 2. Per network sent to a worker process (sim::WorkerPool, one worker):
 //      - the round trip alone: the .dot text of scenarios/nets/wall_follower.dot
 //        out, 8 bytes back, the work doing nothing;
-//      - one offline evaluation of that network in
+//      - the CPU seconds of one offline evaluation of that network in
 //        scenarios/offline_obstacle_avoidance.xml (a fresh world, 500 ticks)
-//        in this process and through the worker: the difference is what
-//        sending costs in a real run;
-//      - building a fresh world alone.
+//        in this process and through the worker (both processes): the
+//        difference is what sending costs in a real run;
+//      - building a fresh world alone (wall).
 // Prints figures; never passes or fails on time.
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -176,27 +176,34 @@ void perNetwork(const std::string& source, int repeats) {
               loadAverage().c_str());
   for (int r = 0; r < repeats; ++r) {
     constexpr int kTrips = 5000, kEvaluations = 40;
-    sim::WorkerPool empty(1, nothing);
     const std::vector<std::string> trips(kTrips, e.network);
+    // CPU of both sides: this process's, and the worker's once waited for.
+    const double self0 = cpuSeconds(RUSAGE_SELF), children0 = cpuSeconds(RUSAGE_CHILDREN);
     auto t0 = Clock::now();
-    for (const std::string& t : trips) empty.run({t}, answers, go);  // one at a time: a round trip each
+    {
+      sim::WorkerPool empty(1, nothing);
+      for (const std::string& t : trips) empty.run({t}, answers, go);  // one at a time: a round trip each
+    }
     const double trip = since(t0) / kTrips;
+    const double tripCpu = (cpuSeconds(RUSAGE_SELF) - self0 + cpuSeconds(RUSAGE_CHILDREN) - children0) / kTrips;
 
     t0 = Clock::now();
     for (int k = 0; k < kEvaluations; ++k) sim::Simulation world(s, sim::RunOptions{"", 7});
     const double build = since(t0) / kEvaluations;
 
-    t0 = Clock::now();
+    double c0 = cpuSeconds(RUSAGE_SELF);
     for (int k = 0; k < kEvaluations; ++k) evaluate(e.network);
-    const double here = since(t0) / kEvaluations;
-    sim::WorkerPool worker(1, evaluate);
-    t0 = Clock::now();
-    for (int k = 0; k < kEvaluations; ++k) worker.run({e.network}, answers, go);
-    const double there = since(t0) / kEvaluations;
+    const double here = (cpuSeconds(RUSAGE_SELF) - c0) / kEvaluations;
+    c0 = cpuSeconds(RUSAGE_SELF) + cpuSeconds(RUSAGE_CHILDREN);
+    {
+      sim::WorkerPool worker(1, evaluate);
+      for (int k = 0; k < kEvaluations; ++k) worker.run({e.network}, answers, go);
+    }
+    const double there = (cpuSeconds(RUSAGE_SELF) + cpuSeconds(RUSAGE_CHILDREN) - c0) / kEvaluations;
     std::printf(
-        "  round trip %.1f us; an evaluation (a fresh world, %.2f ms of it building the world) %.2f ms in "
-        "this process, %.2f ms through the worker: %.0f us more\n",
-        1e6 * trip, 1e3 * build, 1e3 * here, 1e3 * there, 1e6 * (there - here));
+        "  round trip %.1f us wall, %.1f us of CPU (both sides); building a fresh world %.2f ms; CPU of an "
+        "evaluation %.2f ms in this process, %.2f ms through the worker (both sides)\n",
+        1e6 * trip, 1e6 * tripCpu, 1e3 * build, 1e3 * here, 1e3 * there);
   }
 }
 
