@@ -175,7 +175,7 @@ void perNetwork(const std::string& source, int repeats) {
   std::printf("per network sent to 1 worker process (.dot text of %zu bytes), load average %s\n", e.network.size(),
               loadAverage().c_str());
   for (int r = 0; r < repeats; ++r) {
-    constexpr int kTrips = 5000, kEvaluations = 40;
+    constexpr int kTrips = 5000, kEvaluations = 200;
     const std::vector<std::string> trips(kTrips, e.network);
     // CPU of both sides: this process's, and the worker's once waited for.
     const double self0 = cpuSeconds(RUSAGE_SELF), children0 = cpuSeconds(RUSAGE_CHILDREN);
