@@ -59,5 +59,5 @@ if(TARGET swarmsim)
   add_dependencies(bench_offline ann)
   add_test(NAME bench_smoke.bench_offline COMMAND bench_offline 1 200)
   set_tests_properties(bench_smoke.bench_offline PROPERTIES LABELS bench TIMEOUT 300
-    PASS_REGULAR_EXPRESSION "us more")
+    PASS_REGULAR_EXPRESSION "us of CPU")
 endif()
