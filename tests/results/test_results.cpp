@@ -76,6 +76,7 @@ const std::vector<Published>& published() {
       {"random_search_spv", "random_search_spv", PageKind::Table, ""},
       {"dpnv_random_search", "dpnv-difficulty", PageKind::Table, ""},
       {"dpnv_cosyne", "efficiency", PageKind::Script, "efficiency.py"},
+      {"dpnv_neat", "efficiency", PageKind::Script, "efficiency.py"},
       {"neat_paper", "neat", PageKind::Summaries, ""},
   };
   return list;
