@@ -97,6 +97,23 @@ class AbstractEvolutionAlgorithm {
     return false;
   }
 
+  // --- receiving a network from another robot (docs/swarm-evolution.md) -------
+  // Offers `net`, a network another robot evaluated: `senderFitness` is the
+  // fitness the sender measured for it, `age` how many evaluations the sender
+  // had made when it sent it. Returns whether this algorithm took it; what a
+  // taken network becomes is the algorithm's own (island GNARL: a migrant;
+  // classic GNARL and EANT: a candidate parent; NEAT and ONE-NEAT: a member
+  // speciated into the next generation; the others refuse). A taken network
+  // enters at the algorithm's next selection (the next tell()), never the batch
+  // already handed out, and taking it draws no random number: a run stays a
+  // function of its seed and of what it received. Refused, with nothing
+  // changed: a network whose inputs/outputs are not problem()'s, or that breaks
+  // the RTNN invariants, a NaN fitness, a call before init(), and networks
+  // beyond PopulationSize waiting for the same selection.
+  bool receive(const ann::RTNN& net, double senderFitness, std::uint64_t age);
+  // Networks taken by receive() since init().
+  std::uint64_t receivedCount() const { return received_; }
+
   // --- progress ------------------------------------------------------------------
   std::size_t generation() const { return generation_; }      // completed generations
   std::uint64_t evaluations() const { return evaluations_; }  // fitnesses told so far
@@ -116,6 +133,13 @@ class AbstractEvolutionAlgorithm {
   // select / reproduce as the algorithm says. Return true if a generation was
   // completed by this call (for generation()).
   virtual bool doTell(std::span<const double> fitness) = 0;
+  // Implementations that take networks from other robots: keep `net` for the
+  // next doTell() (no random draws here) and return true; the default refuses.
+  // receive() has checked the shape, the invariants and the fitness.
+  virtual bool doReceive(const ann::RTNN& net, double senderFitness, std::uint64_t age) {
+    (void)net, (void)senderFitness, (void)age;
+    return false;
+  }
 
   annevo::Rng& rng() { return rng_; }
 
@@ -131,6 +155,7 @@ class AbstractEvolutionAlgorithm {
   std::uint64_t evaluations_ = 0;
   std::optional<double> bestFitness_;
   std::optional<ann::RTNN> best_;
+  std::uint64_t received_ = 0;
 
   // Online interface state: the current batch and how far into it we are.
   std::vector<double> onlineFitness_;

@@ -176,8 +176,12 @@ class AbstractGnarl : public AbstractEvolutionAlgorithm {
   ann::RTNN randomNet() { return mutator_.randomNet(rng()); }
   MutationReport mutate(ann::RTNN& net, double fitness) { return mutator_.mutate(net, fitness, rng(), observer_); }
   void fillRandom();  // pop_ = PopulationSize random networks without fitness
+  // Networks received from other robots, waiting for the next selection,
+  // each carrying its sender's fitness (at most PopulationSize).
+  bool doReceive(const ann::RTNN& net, double senderFitness, std::uint64_t age) override;
 
   std::deque<Member> pop_;
+  std::vector<Member> inbox_;
 
  private:
   GnarlMutator mutator_;
@@ -189,6 +193,9 @@ class AbstractGnarl : public AbstractEvolutionAlgorithm {
 // of the best makes one mutated offspring to fill the other half. ask()
 // returns the members without a fitness: the whole first generation, then the
 // offspring of each generation (survivors are not evaluated again).
+// Received networks (receive()) are candidate parents: at the next selection
+// they are ranked with the generation, carrying their sender's fitness; those
+// in the best half survive and breed like any parent.
 class GnarlClassic final : public AbstractGnarl {
  public:
   using AbstractGnarl::AbstractGnarl;
@@ -209,6 +216,10 @@ class GnarlClassic final : public AbstractGnarl {
 // member has one) is deleted, and a mutated clone of the evaluated network
 // (carrying the same fitness) is put at the end. One "generation" counts
 // PopulationSize evaluations.
+// Received networks (receive()) are migrants (the island model): after the
+// next evaluation's selection each one replaces the member with the lowest
+// fitness and goes to the front of the queue carrying its sender's fitness,
+// so it is the next network this island evaluates.
 class GnarlIsland final : public AbstractGnarl {
  public:
   // keepEvaluated (parameter KeepEvaluated, default false = the thesis's

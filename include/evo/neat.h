@@ -65,6 +65,11 @@ class Neat final : public SpeciatedAlgorithm<NeatGenome> {
   NeatGenome cross(const NeatGenome& mother, double motherFitness, const NeatGenome& father, double fatherFitness,
                    annevo::Rng& rng) override;
   void beforeBreeding() override;
+  // A received network: its hidden neurons get new ids of this run's record,
+  // its links this generation's innovation numbers (an input-to-output link
+  // the number every minimal genome gives it), weights / WeightScale clipped
+  // to WeightCap; thresholds and activations are this run's.
+  std::optional<NeatGenome> encode(const ann::RTNN& net) override;
 
  private:
   NeatConfig config_;

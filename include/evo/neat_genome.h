@@ -83,6 +83,8 @@ class InnovationRecord {
   // it) must ask for freshSplit() instead.
   Split split(std::int64_t innovation, int from, int to);
   Split freshSplit(int from, int to);
+  // A new hidden node id, for a node no split made (a received network's).
+  int freshNode() { return nextNode_++; }
 
   // Start of a new generation when innovations are remembered per generation
   // (the NEAT paper); numbers handed out so far stay unique.

@@ -139,6 +139,11 @@ class OneNeat final : public SpeciatedAlgorithm<OneNeatGenome> {
   void mutate(OneNeatGenome& genome, annevo::Rng& rng) override;
   OneNeatGenome cross(const OneNeatGenome& mother, double motherFitness, const OneNeatGenome& father,
                       double fatherFitness, annevo::Rng& rng) override;
+  // A received network: its links as genes (ids kept: ONE-NEAT matches genes
+  // by neuron ids, which are drawn from a wide range, so a sender's hidden
+  // neurons keep their identity), weights / WeightScale clipped to WeightCap,
+  // gene k on chromosome k mod ChromosomeCount with the initial modifiers.
+  std::optional<OneNeatGenome> encode(const ann::RTNN& net) override;
 
  private:
   OneNeatConfig config_;

@@ -8,13 +8,18 @@
 //         2. representatives, a random member of each evaluated species;
 //         3. beforeBreeding() (NEAT forgets the generation's innovations);
 //         4. the offspring (breed, with mutate() and cross());
-//         5. speciation of the new generation against the representatives.
+//         5. networks received from other robots (receive()), encoded as
+//            genomes, join the new generation (which is larger by that many
+//            for one generation; the next is PopulationSize again);
+//         6. speciation of the new generation against the representatives:
+//            a received genome joins a compatible species or founds one.
 // The genome's representation, its mutation, crossover and distance are the
 // subclass's; the random draws happen in this order for every subclass, so a
 // subclass's results do not depend on this base.
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -52,6 +57,16 @@ class SpeciatedAlgorithm : public AbstractEvolutionAlgorithm {
   // Called once per generation, after the representatives are drawn and
   // before the first offspring is made.
   virtual void beforeBreeding() {}
+  // A received network as a genome of this algorithm (no random draws), or
+  // nullopt if it cannot be one. Called at the selection that takes it in,
+  // after beforeBreeding() and the offspring.
+  virtual std::optional<Genome> encode(const ann::RTNN& net) = 0;
+
+  bool doReceive(const ann::RTNN& net, double /*senderFitness*/, std::uint64_t /*age*/) final {
+    if (inbox_.size() >= common().populationSize) return false;
+    inbox_.push_back(net);
+    return true;
+  }
 
   void doInit() final {
     resetGenomeState();
@@ -59,6 +74,7 @@ class SpeciatedAlgorithm : public AbstractEvolutionAlgorithm {
     species_.clear();
     nextSpeciesId_ = 0;
     generationCount_ = 0;
+    inbox_.clear();
     population_.clear();
     for (std::size_t k = 0; k < common().populationSize; ++k) population_.push_back(initialGenome(rng()));
     speciateGeneration({});
@@ -83,6 +99,9 @@ class SpeciatedAlgorithm : public AbstractEvolutionAlgorithm {
         [this](const Genome& mother, double fm, const Genome& father, double ff, annevo::Rng& rg) {
           return cross(mother, fm, father, ff, rg);
         });
+    for (const ann::RTNN& net : inbox_)
+      if (std::optional<Genome> g = encode(net)) population_.push_back(std::move(*g));
+    inbox_.clear();
     ++generationCount_;
     speciateGeneration(std::move(reps));
     return true;
@@ -99,6 +118,7 @@ class SpeciatedAlgorithm : public AbstractEvolutionAlgorithm {
   SpeciationSettings settings_;
   std::vector<Genome> population_;
   std::vector<NeatSpecies> species_;
+  std::vector<ann::RTNN> inbox_;  // received, for the next generation
   PopulationProgress progress_;
   int nextSpeciesId_ = 0;
   std::size_t generationCount_ = 0;

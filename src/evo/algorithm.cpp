@@ -34,6 +34,7 @@ void AbstractEvolutionAlgorithm::init() {
   onlineFitness_.clear();
   onlineNext_ = 0;
   onlineOutstanding_ = false;
+  received_ = 0;
   doInit();
   initialised_ = true;
 }
@@ -67,6 +68,15 @@ void AbstractEvolutionAlgorithm::tell(std::span<const double> fitness) {
   evaluations_ += fitness.size();
   awaitingTell_ = false;
   if (doTell(fitness)) ++generation_;
+}
+
+bool AbstractEvolutionAlgorithm::receive(const ann::RTNN& net, double senderFitness, std::uint64_t age) {
+  if (!initialised_ || std::isnan(senderFitness)) return false;
+  if (net.incount() != problem_.inputs || net.outcount() != problem_.outputs) return false;
+  if (!net.checkInvariants().empty()) return false;
+  if (!doReceive(net, senderFitness, age)) return false;
+  ++received_;
+  return true;
 }
 
 const ann::RTNN& AbstractEvolutionAlgorithm::nextRtnn(double fitnessOfLast) {

@@ -302,12 +302,19 @@ bool AbstractGnarl::seedWith(const ann::RTNN& net) {
   return true;
 }
 
+bool AbstractGnarl::doReceive(const ann::RTNN& net, double senderFitness, std::uint64_t /*age*/) {
+  if (inbox_.size() >= common().populationSize) return false;
+  inbox_.push_back({net, senderFitness});
+  return true;
+}
+
 // ---------------------------------------------------------------------------
 // GnarlClassic: generational selection (thesis 4.2.2; paper section IV)
 // ---------------------------------------------------------------------------
 
 void GnarlClassic::doInit() {
   fillRandom();
+  inbox_.clear();
   pending_.clear();
 }
 
@@ -328,6 +335,10 @@ bool GnarlClassic::doTell(std::span<const double> fitness) {
   assert(fitness.size() == pending_.size());
   for (std::size_t k = 0; k < pending_.size(); ++k) pop_[pending_[k]].fitness = fitness[k];
   pending_.clear();
+  const std::size_t size = pop_.size();
+  // 0. Received networks are candidate parents with their sender's fitness.
+  for (Member& m : inbox_) pop_.push_back(std::move(m));
+  inbox_.clear();
 
   // 1. Rank by fitness, best first. Ties go to the later member (offspring
   //    come after the survivors): an offspring as good as its parent replaces
@@ -339,8 +350,8 @@ bool GnarlClassic::doTell(std::span<const double> fitness) {
     if (*pop_[a].fitness != *pop_[b].fitness) return *pop_[a].fitness > *pop_[b].fitness;
     return a > b;
   });
-  // 2. The best half (rounded up) are the parents and survive.
-  const std::size_t size = pop_.size();
+  // 2. The best half (rounded up) of the generation's size are the parents
+  //    and survive.
   const std::size_t parents = (size + 1) / 2;
   std::deque<Member> next;
   for (std::size_t r = 0; r < parents; ++r) next.push_back(std::move(pop_[order[r]]));
@@ -359,8 +370,22 @@ bool GnarlClassic::doTell(std::span<const double> fitness) {
 // GnarlIsland: selection after every evaluation (thesis 5.3.2)
 // ---------------------------------------------------------------------------
 
+namespace {
+
+// The member with the lowest fitness (the first such from the front on ties);
+// members not yet evaluated carry none and are never it.
+std::optional<std::size_t> lowestFitness(const std::deque<AbstractGnarl::Member>& pop) {
+  std::optional<std::size_t> worst;
+  for (std::size_t i = 0; i < pop.size(); ++i)
+    if (pop[i].fitness && (!worst || *pop[i].fitness < *pop[*worst].fitness)) worst = i;
+  return worst;
+}
+
+}  // namespace
+
 void GnarlIsland::doInit() {
   fillRandom();
+  inbox_.clear();
   sinceGeneration_ = 0;
 }
 
@@ -379,14 +404,22 @@ bool GnarlIsland::doTell(std::span<const double> fitness) {
   pop_.push_back({std::move(evaluated.net), f});
   // 2. Delete the member with the lowest fitness (the first such from the
   //    front on ties); members not yet evaluated carry none and are spared.
-  std::optional<std::size_t> worst;
-  for (std::size_t i = 0; i < pop_.size(); ++i)
-    if (pop_[i].fitness && (!worst || *pop_[i].fitness < *pop_[*worst].fitness)) worst = i;
-  if (worst) pop_.erase(pop_.begin() + static_cast<std::ptrdiff_t>(*worst));
+  if (const std::optional<std::size_t> worst = lowestFitness(pop_))
+    pop_.erase(pop_.begin() + static_cast<std::ptrdiff_t>(*worst));
   // 3. A mutated clone of the evaluated network to the end, same fitness.
   ann::RTNN clone = original;
   mutate(clone, f);
   pop_.push_back({std::move(clone), f});
+  // 4. Migrants: each replaces the member with the lowest fitness and is
+  //    evaluated next.
+  for (Member& migrant : inbox_) {
+    if (const std::optional<std::size_t> worst = lowestFitness(pop_))
+      pop_.erase(pop_.begin() + static_cast<std::ptrdiff_t>(*worst));
+    else
+      pop_.pop_back();  // nobody evaluated yet: the last in the queue
+    pop_.push_front(std::move(migrant));
+  }
+  inbox_.clear();
 
   if (++sinceGeneration_ < common().populationSize) return false;
   sinceGeneration_ = 0;

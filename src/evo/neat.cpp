@@ -3,6 +3,8 @@
 // those of Stanley's NEAT C++ package (xor/pole parameter files).
 #include "evo/neat.h"
 
+#include <algorithm>
+#include <map>
 #include <memory>
 
 namespace evo {
@@ -142,6 +144,35 @@ NeatGenome Neat::cross(const NeatGenome& mother, double motherFitness, const Nea
 // InnovationMemory = run (thesis 4.3.2).
 void Neat::beforeBreeding() {
   if (!config_.runWideInnovations) record_.forgetMutations();
+}
+
+std::optional<NeatGenome> Neat::encode(const ann::RTNN& net) {
+  const Problem& p = problem();
+  const int in = static_cast<int>(p.inputs), io = static_cast<int>(p.inputs + p.outputs);
+  NeatGenome g;
+  for (int i = 0; i < io; ++i) g.nodes.push_back({i, i < in ? ann::NeuronType::Input : ann::NeuronType::Output});
+  std::map<int, int> ids;  // sender's hidden id -> this run's
+  for (const ann::Neuron& n : net.neurons())
+    if (n.type == ann::NeuronType::Hidden) {
+      ids[n.id] = record_.freshNode();
+      g.nodes.push_back({ids[n.id], ann::NeuronType::Hidden});
+    }
+  const double cap = config_.mutation.weightCap;
+  for (const ann::Link& l : net.links()) {
+    ConnectionGene c;
+    c.from = l.from < io ? l.from : ids.at(l.from);
+    c.to = l.to < io ? l.to : ids.at(l.to);
+    c.weight = std::clamp(l.weight / config_.weightScale, -cap, cap);
+    // minimalNeatGenome's numbering of the input-to-output links.
+    c.innovation = l.from < in && l.to < io ? static_cast<std::int64_t>(l.from) * static_cast<std::int64_t>(p.outputs) +
+                                                  (l.to - in) + 1
+                                            : record_.link(c.from, c.to);
+    g.genes.push_back(c);
+  }
+  std::sort(g.genes.begin(), g.genes.end(),
+            [](const ConnectionGene& a, const ConnectionGene& b) { return a.innovation < b.innovation; });
+  if (!checkNeatGenome(g, p).empty()) return std::nullopt;
+  return g;
 }
 
 AlgorithmInfo neatInfo() {

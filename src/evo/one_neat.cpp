@@ -360,6 +360,25 @@ OneNeatGenome OneNeat::cross(const OneNeatGenome& mother, double motherFitness, 
   return oneNeatCrossover(mother, motherFitness, father, fatherFitness, problem(), config_, rng);
 }
 
+std::optional<OneNeatGenome> OneNeat::encode(const ann::RTNN& net) {
+  OneNeatGenome g;
+  g.chromosomes.assign(config_.chromosomeCount, Chromosome{config_.initial, {}});
+  std::set<int> hidden;
+  const int io = static_cast<int>(problem().inputs + problem().outputs);
+  std::size_t k = 0;
+  for (const ann::Link& l : net.links()) {
+    LinkGene gene;
+    gene.from = l.from, gene.to = l.to;
+    gene.weight = clip(l.weight / config_.weightScale, -config_.weightCap, config_.weightCap);
+    g.chromosomes[k++ % config_.chromosomeCount].genes.push_back(gene);
+    for (int id : {l.from, l.to})
+      if (id >= io) hidden.insert(id);
+  }
+  g.hidden.assign(hidden.begin(), hidden.end());
+  if (!checkOneNeatGenome(g, problem(), config_.chromosomeCount).empty()) return std::nullopt;
+  return g;
+}
+
 AlgorithmInfo oneNeatInfo() {
   AlgorithmInfo info;
   info.name = "one-neat";
