@@ -19,6 +19,12 @@
 // runs its algorithm and evaluates every network of a batch in fresh worlds
 // (`evaluations` worlds of `evaluationTime` s each, scores averaged); the
 // logs are those of an online run.
+// With exchange=true (docs/swarm-evolution.md) the robot broadcasts a network
+// over its range-and-bearing device every exchangeInterval ticks (its best so
+// far, or the one it evaluated last), in chunks of the device's payload, and
+// offers the networks it hears completely to its algorithm (receive()) when
+// exchangeAccept allows; each network heard is a row of the run's
+// migrations.csv.
 // Parameters: docs/plugin.md.
 #pragma once
 
@@ -33,6 +39,7 @@
 #include "annevo/files.h"
 #include "controllers/ann_driver.h"
 #include "controllers/fitness.h"
+#include "controllers/genome_exchange.h"
 #include "evo/algorithm.h"
 #include "sim/controller.h"
 #include "sim/offline.h"
@@ -64,6 +71,12 @@ struct RobotControllerConfig {
   bool offline = false;          // mode=offline (sim/offline.h)
   long long evaluations = 1;     // offline: worlds per network, scores averaged
   double evaluationTime = 10.0;  // offline: simulated s per world
+  // Genome exchange between robots (docs/swarm-evolution.md).
+  bool exchange = false;
+  std::string exchangeSend = "best";      // best | last
+  long long exchangeInterval = 500;       // ticks from the start of one broadcast to the next
+  std::string exchangeAccept = "better";  // always | better | never
+  std::string exchangeSensor;             // the range-and-bearing device ("" = the robot's first)
 
   // The controller's own parameters (docs/plugin.md); the rest of a
   // <Controller>'s <Param>s go to the driver, the fitness function
@@ -112,6 +125,9 @@ class RobotController : public sim::ControllerComponentBase, public FoodListener
   void logEvaluation(double fitness, const char* phase, std::size_t generation, const ann::RTNN& net);
   void logGeneration(std::size_t generation);
   void saveBest();
+  void initExchange();
+  void exchangeTick();  // receive what was heard, send the next chunk
+  void receiveNetwork(const std::string& sender, double distance, std::span<const std::uint8_t> bytes);
   double endTime() const;  // simulated s at the end of the current tick (the log's time column)
 
   RobotControllerConfig config_;
@@ -144,6 +160,19 @@ class RobotController : public sim::ControllerComponentBase, public FoodListener
   double offlineTime_ = 0.0;
 
   annevo::StreamedOutput evalLog_, genLog_;  // docs/files.md
+
+  // Exchange.
+  std::size_t rabIndex_ = 0;
+  std::size_t payloadBytes_ = 0;
+  long long sinceBroadcast_ = 0;
+  std::vector<std::vector<std::uint8_t>> chunks_;  // of the broadcast in progress
+  std::size_t nextChunk_ = 0;
+  bool idleSet_ = true;  // the device sends an idle packet (or nothing)
+  std::uint8_t sequence_ = 0;
+  std::optional<double> lastFitness_;  // the last evaluation's score
+  std::optional<ann::RTNN> lastEvaluated_;
+  Reassembler reassembler_;
+  std::shared_ptr<annevo::StreamedOutput> migrations_;  // the run's migrations.csv, shared by its controllers
 };
 
 // The "AnnDriver" controller type: drives its robot with the network of

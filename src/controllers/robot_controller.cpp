@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <numeric>
 
 #include "ann/nn_io.h"
@@ -79,6 +80,16 @@ const std::vector<ParamSpec>& RobotControllerConfig::specs() {
         ParamSpec::integer("evaluations", d.evaluations, 1, 1000000,
                            "offline: worlds per network, each with its own seed; the score is their mean"),
         ParamSpec::real("evaluationTime", d.evaluationTime, 1e-9, 1e9, "offline: simulated seconds per world"),
+        ParamSpec::boolean("exchange", d.exchange,
+                           "broadcast networks to and take networks from robots in range (docs/swarm-evolution.md)"),
+        ParamSpec::choice("exchangeSend", d.exchangeSend, {"best", "last"},
+                          "what is broadcast: the best network so far, or the one evaluated last (as mEDEA)"),
+        ParamSpec::integer("exchangeInterval", d.exchangeInterval, 1, big,
+                           "ticks from the start of one broadcast to the start of the next"),
+        ParamSpec::choice("exchangeAccept", d.exchangeAccept, {"always", "better", "never"},
+                          "which networks heard go to the algorithm: all, those whose sender's fitness is above this "
+                          "robot's last evaluation, none"),
+        ParamSpec::text("exchangeSensor", "", "the range-and-bearing device (default: the robot's first)"),
     };
   }();
   return table;
@@ -103,6 +114,11 @@ RobotControllerConfig RobotControllerConfig::from(const annevo::ParamSet& p) {
   c.offline = p.getString("mode") == "offline";
   c.evaluations = p.getInt("evaluations");
   c.evaluationTime = p.getDouble("evaluationTime");
+  c.exchange = p.getBool("exchange");
+  c.exchangeSend = p.getString("exchangeSend");
+  c.exchangeInterval = p.getInt("exchangeInterval");
+  c.exchangeAccept = p.getString("exchangeAccept");
+  c.exchangeSensor = p.getString("exchangeSensor");
   return c;
 }
 
@@ -130,6 +146,10 @@ void RobotController::initialize() {
         "evaluationTime",
         "at least one time step (" + annevo::numberText(gameManager().timeStep()) + " s) with mode=offline",
         annevo::numberText(c.evaluationTime));
+  if (!c.evolve && c.exchange) throw paramError("exchange", "false when evolve=false (nothing evolves)", "true");
+  if (c.offline && c.exchange)
+    throw paramError("exchange", "false with mode=offline (offline worlds hold one robot's evaluations)", "true");
+  if (c.exchange) initExchange();
   const evo::AlgorithmInfo& info = evo::EvolutionAlgorithmFactory::info(c.algorithm);
 
   // 2. The driver.
@@ -229,6 +249,101 @@ void RobotController::makeAlgorithm(annevo::ParamSet algorithmParams) {
   }
 }
 
+namespace {
+
+// The run's migrations.csv, one per file for all controllers of the process
+// (the controllers of one run share the run folder).
+std::shared_ptr<annevo::StreamedOutput> migrationLog(const std::string& path) {
+  static std::map<std::string, std::weak_ptr<annevo::StreamedOutput>> logs;
+  if (std::shared_ptr<annevo::StreamedOutput> open = logs[path].lock()) return open;
+  auto log = std::make_shared<annevo::StreamedOutput>();
+  log->open(path, "the migration log");
+  log->stream() << "time,sender,receiver,distance,senderFitness,taken\n";
+  log->flush();
+  logs[path] = log;
+  return log;
+}
+
+}  // namespace
+
+void RobotController::initExchange() {
+  const RobotControllerConfig& c = config_;
+  std::optional<std::size_t> rab;
+  if (!c.exchangeSensor.empty()) {
+    rab = robot().sensorIndex(c.exchangeSensor);
+    if (!rab || robot().sensor(*rab).kind() != "range-and-bearing")
+      throw paramError("exchangeSensor", "a range-and-bearing device of robot '" + robotName() + "'",
+                       c.exchangeSensor);
+  } else {
+    for (std::size_t i = 0; i < robot().sensorCount() && !rab; ++i)
+      if (robot().sensor(i).kind() == "range-and-bearing") rab = i;
+    if (!rab)
+      throw paramError("exchange", "a robot with a <Sensor type=\"range-and-bearing\"> (robot '" + robotName() +
+                                       "' has none)",
+                       "true");
+  }
+  rabIndex_ = *rab;
+  payloadBytes_ = robot().rabPayloadBytes();
+  if (payloadBytes_ <= kChunkHeader)
+    throw paramError("exchange",
+                     "a range-and-bearing device of more than " + std::to_string(kChunkHeader) +
+                         " bytes (the chunk header); robot '" + robotName() + "' has " + std::to_string(payloadBytes_),
+                     "true");
+  if (!outputDir().empty()) {
+    try {
+      migrations_ = migrationLog(outputDir() + "/migrations.csv");
+    } catch (const annevo::UserError& e) {
+      throw paramError("exchange", "a writable run folder for migrations.csv (" + std::string(e.what()) + ")", "true");
+    }
+  }
+}
+
+void RobotController::exchangeTick() {
+  // 1. What was heard this tick.
+  std::vector<std::string> heard;
+  for (const sim::RabPacket& p : robot().sensor(rabIndex_).packets()) {
+    heard.push_back(p.sender);
+    if (std::optional<std::vector<std::uint8_t>> message = reassembler_.add(p.sender, p.data))
+      receiveNetwork(p.sender, p.range, *message);
+  }
+  reassembler_.endTick(heard);
+
+  // 2. The next chunk of the broadcast in progress, or a new broadcast.
+  ++sinceBroadcast_;
+  if (nextChunk_ >= chunks_.size() && sinceBroadcast_ >= config_.exchangeInterval) {
+    const bool best = config_.exchangeSend == "best";
+    const ann::RTNN* net = best ? (bestNet_ ? &*bestNet_ : nullptr) : (lastEvaluated_ ? &*lastEvaluated_ : nullptr);
+    if (net) {
+      const ExchangedNetwork m{*net, best ? bestFitness_ : *lastFitness_, static_cast<std::uint32_t>(evaluation_)};
+      chunks_ = chunkMessage(encodeExchange(m), payloadBytes_, ++sequence_, senderId(robotName()));
+      nextChunk_ = 0;
+      sinceBroadcast_ = 0;
+    }
+  }
+  if (nextChunk_ < chunks_.size()) {
+    robot().setRabData(chunks_[nextChunk_++]);
+    idleSet_ = false;
+  } else if (!idleSet_) {
+    robot().setRabData({});  // zeros: chunk count 0, an idle packet
+    idleSet_ = true;
+  }
+}
+
+void RobotController::receiveNetwork(const std::string& sender, double distance,
+                                     std::span<const std::uint8_t> bytes) {
+  const std::optional<ExchangedNetwork> m = decodeExchange(bytes);
+  if (!m) return;  // not a network (another program's payload)
+  bool taken = false;
+  if (phase_ == Phase::Evolving && config_.exchangeAccept != "never" &&
+      (config_.exchangeAccept == "always" || !lastFitness_ || m->fitness > *lastFitness_))
+    taken = algorithm_->receive(m->net, m->fitness, m->age);
+  if (!migrations_) return;
+  migrations_->stream() << annevo::numberText(gameManager().time()) << ',' << sender << ',' << robotName() << ','
+                        << annevo::numberText(distance) << ',' << annevo::numberText(m->fitness) << ','
+                        << (taken ? 1 : 0) << '\n';
+  migrations_->flush();
+}
+
 void RobotController::startEvaluation(const ann::RTNN* net) {
   current_ = net;
   driver_->setNetwork(*net);
@@ -245,6 +360,7 @@ void RobotController::ProcessMessage(const sim::Message& message) {
       saveBest();
       evalLog_.flush();
       genLog_.flush();
+      if (migrations_) migrations_->flush();
       break;
     default:
       break;
@@ -253,6 +369,7 @@ void RobotController::ProcessMessage(const sim::Message& message) {
 
 void RobotController::tick() {
   if (phase_ == Phase::Offline) return;  // no network to drive
+  if (config_.exchange) exchangeTick();
   const auto [left, right] = driver_->tick(robot());
   if (phase_ == Phase::Done) return;
   // What the robot itself sensed and did this tick (online fitness).
@@ -305,6 +422,8 @@ void RobotController::endEvaluation() {
 
   // Evolving: log, report to the algorithm (thesis nextRtnn), keep the best.
   noteEvaluation(f, evaluated);
+  lastFitness_ = f;
+  if (config_.exchange) lastEvaluated_ = evaluated;
   const ann::RTNN& next = algorithm_->nextRtnn(f);
   if (algorithm_->generation() != lastGeneration_) {
     logGeneration(lastGeneration_);
