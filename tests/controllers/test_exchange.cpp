@@ -3,6 +3,7 @@
 // its migrations.csv in scenarios with libann.so loaded.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -228,6 +229,48 @@ TEST(GenomeExchange, ExchangeNeedsARangeAndBearingDevice) {
   } catch (const annevo::UserError& e) {
     EXPECT_NE(std::string(e.what()).find("range-and-bearing"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("exchange"), std::string::npos) << e.what();
+  }
+}
+
+// scripts/swarm_exchange_variant.sh's two files differ only in the ten
+// controllers' `exchange` value, and both load.
+std::string runScript(const std::string& mode) {
+  const std::string command = std::string(ANNEVO_SOURCE_DIR) + "/scripts/swarm_exchange_variant.sh " + mode;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return {};
+  std::string out;
+  char buffer[4096];
+  for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) out.append(buffer, n);
+  EXPECT_EQ(pclose(pipe), 0) << command;
+  return out;
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+TEST(GenomeExchange, TheSwarmScenarioWithoutExchangeDiffersOnlyInTheSwitch) {
+  const std::string shipped = ctest::readFile(std::string(ANNEVO_SOURCE_DIR) + "/scenarios/swarm_exchange.xml");
+  const std::string on = runScript("on"), off = runScript("off");
+  EXPECT_EQ(on, shipped);
+  const std::vector<std::string> a = lines(on), b = lines(off);
+  ASSERT_EQ(a.size(), b.size());
+  int switched = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i] == b[i]) continue;
+    EXPECT_EQ(a[i], "    <Param name=\"exchange\" value=\"true\"/>") << "line " << i + 1;
+    EXPECT_EQ(b[i], "    <Param name=\"exchange\" value=\"false\"/>") << "line " << i + 1;
+    ++switched;
+  }
+  EXPECT_EQ(switched, 10);  // one per controller
+  const std::string dir = std::string(ANNEVO_SOURCE_DIR) + "/scenarios";
+  for (const std::string* xml : {&on, &off}) {
+    sim::GetConfig config;
+    config.parseString(*xml, "swarm_exchange.xml", dir);
+    EXPECT_EQ(config.scenario().robots.size(), 10u);
   }
 }
 
