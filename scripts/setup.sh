@@ -25,6 +25,7 @@ packages=(
   libelf-dev                 # swarmsim reads a plugin's ELF symbols before dlopen
   libssl-dev                 # SHA-256 (libcrypto) of the files in a run's manifest
   libopenmpi-dev openmpi-bin # annevo benchmark/experiment over MPI ranks (docs/cluster.md; ctest -L mpi)
+  python3-scipy python3-matplotlib  # docs/results/swarm_summary.py: Mann-Whitney U and the plot of docs/results/swarm.md
   # ROS 1: annevo-robot and swarmsim --ros (docs/real-robot.md); roscore for
   # the ros tests
   libroscpp-dev libstd-msgs-dev libsensor-msgs-dev libgeometry-msgs-dev libros-rosgraph-msgs-dev ros-core
