@@ -77,6 +77,7 @@ const std::vector<Published>& published() {
       {"dpnv_random_search", "dpnv-difficulty", PageKind::Table, ""},
       {"dpnv_cosyne", "efficiency", PageKind::Script, "efficiency.py"},
       {"dpnv_neat", "efficiency", PageKind::Script, "efficiency.py"},
+      {"eant_exploitation", "efficiency", PageKind::Script, "efficiency.py"},
       {"neat_paper", "neat", PageKind::Summaries, ""},
   };
   return list;
