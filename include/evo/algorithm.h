@@ -124,6 +124,17 @@ class AbstractEvolutionAlgorithm {
   const Problem& problem() const { return problem_; }
   const CommonConfig& common() const { return common_; }
 
+  // --- counting (for checking stored runs: annevo experiment --reuse) ------------
+  // The fewest and the most networks told when exactly `generations`
+  // generations are complete, as the algorithm's population model allows for
+  // this configuration (docs/experiments.md, "--reuse"). Exact where batch
+  // sizes are fixed; bounds where they depend on the run. Saturates at the
+  // largest std::uint64_t.
+  struct EvaluationRange {
+    std::uint64_t min = 0, max = 0;
+  };
+  virtual EvaluationRange evaluationsAfter(std::size_t generations) const = 0;
+
  protected:
   // Implementations: create the initial population.
   virtual void doInit() = 0;
@@ -162,5 +173,12 @@ class AbstractEvolutionAlgorithm {
   std::size_t onlineNext_ = 0;
   bool onlineOutstanding_ = false;
 };
+
+// Saturating arithmetic for evaluationsAfter().
+std::uint64_t saturatingAdd(std::uint64_t a, std::uint64_t b);
+std::uint64_t saturatingMul(std::uint64_t a, std::uint64_t b);
+// `generations` generations of `first` networks, then `later` networks each.
+AbstractEvolutionAlgorithm::EvaluationRange fixedGenerations(std::size_t generations, std::uint64_t first,
+                                                             std::uint64_t later);
 
 }  // namespace evo

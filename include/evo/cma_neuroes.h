@@ -46,6 +46,10 @@ class CmaNeuroEs final : public AbstractEvolutionAlgorithm {
   const CmaNeuroEsConfig& config() const { return config_; }
   const RecurrentShape& shape() const { return shape_; }
   const IpopCmaEs& strategy() const { return *ipop_; }
+  // lambda_0 per generation without restarts; at most one restart per
+  // generation (a stop criterion may hold after any generation), each
+  // multiplying lambda by PopulationIncrease, at most Restarts times.
+  EvaluationRange evaluationsAfter(std::size_t generations) const override;
 
  protected:
   void doInit() override;
@@ -56,6 +60,7 @@ class CmaNeuroEs final : public AbstractEvolutionAlgorithm {
   CmaNeuroEsConfig config_;
   RecurrentShape shape_;
   std::optional<IpopCmaEs> ipop_;
+  std::size_t lambda0_ = 0;  // lambda of the first run
 };
 
 }  // namespace evo

@@ -77,6 +77,9 @@ class Cosyne final : public AbstractEvolutionAlgorithm {
   const std::vector<double>& subpopulation(std::size_t i) const { return weights_[i]; }
   std::size_t parents() const;
   std::size_t bursts() const { return bursts_; }
+  // m networks in the first generation, m + 2 q in every later one (a burst
+  // keeps the size; with Stagnation 1 every generation bursts: m each).
+  EvaluationRange evaluationsAfter(std::size_t generations) const override;
 
  protected:
   void doInit() override;

@@ -305,6 +305,12 @@ class Eant : public AbstractEvolutionAlgorithm {
   std::string name() const override { return "eant"; }
   const EANT::EantConfig& config() const { return config_; }
   const EANT::Population& population() const { return *population_; }
+  // PopulationSize in the first generation; then mu * lambda offspring per
+  // exploitation generation (CMA-ES: up to mu strategies of max(2, lambda)
+  // each, some parents may have no weight to tune) and, every N-th, the
+  // selected members' clones: the best half and the younger than M, so
+  // between ceil(n / 2) and n of the n members (exactly ceil(n / 2) with M <= 1).
+  EvaluationRange evaluationsAfter(std::size_t generations) const override;
 
  protected:
   void doInit() override;

@@ -200,6 +200,11 @@ class GnarlClassic final : public AbstractGnarl {
  public:
   using AbstractGnarl::AbstractGnarl;
   std::string name() const override { return "gnarl-classic"; }
+  // The first generation evaluates all PopulationSize members, every later
+  // one only its floor(PopulationSize / 2) offspring.
+  EvaluationRange evaluationsAfter(std::size_t generations) const override {
+    return fixedGenerations(generations, common().populationSize, common().populationSize / 2);
+  }
 
  protected:
   void doInit() override;
@@ -229,6 +234,10 @@ class GnarlIsland final : public AbstractGnarl {
               bool keepEvaluated = false)
       : AbstractGnarl(problem, common, config, seed), keepEvaluated_(keepEvaluated) {}
   std::string name() const override { return "gnarl-island"; }
+  // A generation is PopulationSize evaluations (batches of one).
+  EvaluationRange evaluationsAfter(std::size_t generations) const override {
+    return fixedGenerations(generations, common().populationSize, common().populationSize);
+  }
 
  protected:
   void doInit() override;

@@ -55,6 +55,10 @@ class RandomSearch final : public AbstractEvolutionAlgorithm {
   // The first network of the next batch becomes `net` (the random draws stay
   // the same, so the rest of the run does not change).
   bool seedWith(const ann::RTNN& net) override;
+  // PopulationSize networks per generation.
+  EvaluationRange evaluationsAfter(std::size_t generations) const override {
+    return fixedGenerations(generations, common().populationSize, common().populationSize);
+  }
 
  protected:
   void doInit() override { seed_.reset(); }

@@ -80,6 +80,11 @@ class SpeciatedAlgorithm : public AbstractEvolutionAlgorithm {
     speciateGeneration({});
   }
 
+  // Every generation has exactly PopulationSize genomes (allocateOffspring).
+  EvaluationRange evaluationsAfter(std::size_t generations) const final {
+    return fixedGenerations(generations, common().populationSize, common().populationSize);
+  }
+
   std::vector<ann::RTNN> doAsk() final {
     std::vector<ann::RTNN> nets;
     nets.reserve(population_.size());

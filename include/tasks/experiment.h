@@ -95,11 +95,22 @@ std::string columnValue(const Benchmark& row, const std::string& column);
 // The thesis's value `key` of a row's reference, if given.
 std::optional<double> referenceValue(const nlohmann::json& reference, const char* key);
 
+// The evaluations a run of `model`'s configuration can have counted when it
+// completed `generations` generations and stopped solved, or unsolved at the
+// cap: it stopped in the next generation (solved: after at least one of its
+// networks) or, at the cap, right after the last completed one.
+struct EvaluationBounds {
+  std::uint64_t least = 0, most = 0;
+};
+EvaluationBounds runEvaluationBounds(const evo::AbstractEvolutionAlgorithm& model, std::size_t generations,
+                                     bool solved);
+
 // --reuse: the runs of an earlier `annevo experiment --json` output. A row of
 // that file serves a row of this experiment when their settings are equal
 // apart from the number of runs and the evaluation cap. A run is copied when
 // it has the seed of one of this row's runs and its result cannot depend on
-// the cap: same cap, or solved within this row's cap.
+// the cap: same cap, or solved within this row's cap. A copied run's
+// evaluations must fit its generations in the algorithm's population model.
 //
 // The file is checked as far as it can be (docs/experiments.md, "--reuse"):
 // every run's seed derives from its row's seed, it evaluated at least one
@@ -131,6 +142,10 @@ class ReusedRuns {
   [[noreturn]] void fail(const std::string& where, const std::string& message) const;
   std::uint64_t unsignedAt(const nlohmann::json& j, const char* key, const std::string& where) const;
   PreviousRow readRow(const nlohmann::json& row, std::size_t i) const;
+  // UserError unless the copied run's evaluations fit its generations in the
+  // population model of `row`'s algorithm (evaluationsAfter).
+  void checkEvaluations(const Benchmark& row, const evo::AbstractEvolutionAlgorithm& model, std::size_t fileRow,
+                        std::size_t fileRun, const RunResult& run) const;
 
   std::string file_;
   std::string sha256_;

@@ -3,6 +3,7 @@
 
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace evo {
@@ -97,6 +98,21 @@ const ann::RTNN& AbstractEvolutionAlgorithm::nextRtnn(double fitnessOfLast) {
   }
   onlineOutstanding_ = true;
   return pending_[onlineNext_++];
+}
+
+std::uint64_t saturatingAdd(std::uint64_t a, std::uint64_t b) {
+  return a > std::numeric_limits<std::uint64_t>::max() - b ? std::numeric_limits<std::uint64_t>::max() : a + b;
+}
+
+std::uint64_t saturatingMul(std::uint64_t a, std::uint64_t b) {
+  return b != 0 && a > std::numeric_limits<std::uint64_t>::max() / b ? std::numeric_limits<std::uint64_t>::max()
+                                                                     : a * b;
+}
+
+AbstractEvolutionAlgorithm::EvaluationRange fixedGenerations(std::size_t generations, std::uint64_t first,
+                                                             std::uint64_t later) {
+  const std::uint64_t n = generations == 0 ? 0 : saturatingAdd(first, saturatingMul(generations - 1, later));
+  return {n, n};
 }
 
 }  // namespace evo

@@ -1,6 +1,8 @@
 // cma-es: CMA-ES on the weights of a fixed recurrent net (include/evo/cma_neuroes.h).
 #include "evo/cma_neuroes.h"
 
+#include <cmath>
+#include <limits>
 #include <memory>
 
 namespace evo {
@@ -54,7 +56,27 @@ CmaNeuroEs::CmaNeuroEs(Problem problem, CommonConfig common, CmaNeuroEsConfig co
       config_(config),
       shape_(problem, config.shape, common.hiddenActivation, common.outputActivation) {}
 
-void CmaNeuroEs::doInit() { ipop_.emplace(std::vector<double>(shape_.parameters(), 0.0), config_.ipop(), rng()); }
+void CmaNeuroEs::doInit() {
+  ipop_.emplace(std::vector<double>(shape_.parameters(), 0.0), config_.ipop(), rng());
+  lambda0_ = ipop_->lambda();
+}
+
+CmaNeuroEs::EvaluationRange CmaNeuroEs::evaluationsAfter(std::size_t generations) const {
+  // The fewest: no restart. The most: a restart after every generation while
+  // restarts are left, each lambda as IpopCmaEs::tell computes it; after the
+  // last restart lambda stays.
+  EvaluationRange range{saturatingMul(generations, lambda0_), 0};
+  std::uint64_t lambda = lambda0_;
+  std::size_t g = 0;
+  for (; g < generations; ++g) {
+    range.max = saturatingAdd(range.max, lambda);
+    if (g == config_.restarts) break;
+    const double next = std::ceil(static_cast<double>(lambda) * config_.increase);
+    lambda = next < 0x1p64 ? static_cast<std::uint64_t>(next) : std::numeric_limits<std::uint64_t>::max();
+  }
+  if (g < generations) range.max = saturatingAdd(range.max, saturatingMul(generations - g - 1, lambda));
+  return range;
+}
 
 std::vector<ann::RTNN> CmaNeuroEs::doAsk() {
   ipop_->ask(rng());

@@ -91,6 +91,13 @@ std::size_t Cosyne::parents() const {
   return std::clamp<std::size_t>(q, 1, config_.subpopulationSize);
 }
 
+Cosyne::EvaluationRange Cosyne::evaluationsAfter(std::size_t generations) const {
+  // A burst needs `stagnation` generations of history: with Stagnation >= 2
+  // the first generation recombines, and from then on the size is m + 2q.
+  const std::size_t m = config_.subpopulationSize;
+  return fixedGenerations(generations, m, config_.stagnation == 1 ? m : m + 2 * parents());
+}
+
 std::vector<double> Cosyne::network(std::size_t k) const {
   std::vector<double> x(n_);
   for (std::size_t i = 0; i < n_; ++i) x[i] = weights_[i][k];

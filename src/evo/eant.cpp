@@ -18,6 +18,7 @@
 #include "evo/eant.h"
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 
 namespace evo {
@@ -283,6 +284,44 @@ bool Eant::doTell(std::span<const double> fitness) {
   asked_.clear();
   population_->nextGeneration(rng());
   return true;
+}
+
+Eant::EvaluationRange Eant::evaluationsAfter(std::size_t generations) const {
+  if (generations == 0) return {};
+  const std::uint64_t P = config_.populationSize, mu = static_cast<std::uint64_t>(config_.mu);
+  const std::uint64_t lambda = static_cast<std::uint64_t>(config_.lambda);
+  const bool cma = config_.exploitation == EANT::Exploitation::CmaEs;
+  // Every member is at least one generation old when an exploration selects
+  // (ages grow first), so with M <= 1 it keeps exactly the best half.
+  const bool allYoungDie = config_.M <= 1;
+  auto half = [](std::uint64_t n) { return (n + 1) / 2; };
+  const std::uint64_t later = generations - 1;  // generations after the first
+  EvaluationRange range{P, P};
+  if (config_.N == 1) {
+    // Every generation explores. The n members before an exploration are at
+    // least P (it doubles the selected), at most P 2^(k-1) before the k-th.
+    range.min = saturatingAdd(P, saturatingMul(later, half(P)));
+    if (allYoungDie) return {range.min, range.min};  // n stays 2 ceil(P / 2)
+    std::uint64_t n = P;
+    for (std::uint64_t k = 0; k < later && range.max < std::numeric_limits<std::uint64_t>::max(); ++k) {
+      range.max = saturatingAdd(range.max, n);
+      n = saturatingMul(n, 2);
+    }
+    return range;
+  }
+  // Generation t >= 2 explores when (t - 1) % N == 0; before it the
+  // exploitation left P members (CMA-ES: P, or its offspring when more).
+  const std::uint64_t explorations = later / static_cast<std::uint64_t>(config_.N);
+  const std::uint64_t exploitations = later - explorations;
+  const std::uint64_t cmaMost = mu * std::max<std::uint64_t>(2, lambda);
+  const std::uint64_t exploitMin = cma ? 0 : mu * lambda, exploitMax = cma ? cmaMost : mu * lambda;
+  const std::uint64_t nMax = cma ? std::max(P, cmaMost) : P;
+  const std::uint64_t exploreMin = half(P), exploreMax = allYoungDie ? half(nMax) : nMax;
+  range.min = saturatingAdd(
+      range.min, saturatingAdd(saturatingMul(exploitations, exploitMin), saturatingMul(explorations, exploreMin)));
+  range.max = saturatingAdd(
+      range.max, saturatingAdd(saturatingMul(exploitations, exploitMax), saturatingMul(explorations, exploreMax)));
+  return range;
 }
 
 AlgorithmInfo eantInfo() {

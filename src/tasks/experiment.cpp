@@ -413,6 +413,12 @@ std::optional<double> referenceValue(const json& reference, const char* key) {
 
 // --- --reuse ------------------------------------------------------------------------
 
+EvaluationBounds runEvaluationBounds(const evo::AbstractEvolutionAlgorithm& model, std::size_t generations,
+                                     bool solved) {
+  return {evo::saturatingAdd(model.evaluationsAfter(generations).min, solved ? 1 : 0),
+          model.evaluationsAfter(generations + 1).max};
+}
+
 namespace {
 // The setting as a key: without runs and cap, and with the task settings that
 // files written before they were all recorded lack filled in with the values
@@ -453,20 +459,37 @@ std::vector<std::optional<RunResult>> ReusedRuns::knownRuns(const Benchmark& row
   const Setting& s = row.setting;
   std::vector<std::optional<RunResult>> known(s.runs);
   const json key = withoutRunsAndCap(row.settingJson());
-  for (const PreviousRow& previous : rows_) {
+  for (std::size_t i = 0; i < rows_.size(); ++i) {
+    const PreviousRow& previous = rows_[i];
     if (previous.key != key) continue;
+    std::unique_ptr<evo::AbstractEvolutionAlgorithm> model;  // the row's algorithm, for its counting
     for (std::size_t r = 0; r < s.runs; ++r) {
       const std::uint64_t runSeed = annevo::deriveSeed(s.seed, {r});
-      for (const RunResult& old : previous.runs)
+      for (std::size_t k = 0; k < previous.runs.size(); ++k) {
+        const RunResult& old = previous.runs[k];
         if (old.seed == runSeed &&
             (previous.maxEvaluations == s.maxEvaluations || (old.solved && old.evaluations <= s.maxEvaluations))) {
+          if (!model) model = row.algorithm.make(runSeed);
+          checkEvaluations(row, *model, i, k, old);
           known[r] = old;
           break;
         }
+      }
     }
     break;  // the first matching row
   }
   return known;
+}
+
+void ReusedRuns::checkEvaluations(const Benchmark& row, const evo::AbstractEvolutionAlgorithm& model,
+                                  std::size_t fileRow, std::size_t fileRun, const RunResult& run) const {
+  const auto [least, most] = runEvaluationBounds(model, run.generations, run.solved);
+  if (run.evaluations >= least && run.evaluations <= most) return;
+  fail("rows[" + std::to_string(fileRow) + "].runs[" + std::to_string(fileRun) + "]",
+       std::string(run.solved ? "a solved" : "an unsolved") + " run with " + std::to_string(run.generations) +
+           " generations and " + std::to_string(run.evaluations) + " evaluations; " + row.setting.algorithm +
+           " with this setting evaluates " + std::to_string(least) + " to " + std::to_string(most) +
+           " networks in such a run (docs/experiments.md, \"--reuse\")");
 }
 
 std::size_t ReusedRuns::verify(const std::vector<Benchmark>& rows, const std::vector<BenchmarkJob>& jobs,

@@ -250,6 +250,25 @@ TEST_P(Results, CheapRecordedRunsRerunIdentically) {
   }
 }
 
+// Every recorded run fits its algorithm's population model (the check
+// --reuse makes of every copied run): a stored file that --reuse would refuse
+// shows here.
+TEST_P(Results, RecordedEvaluationsFitThePopulationModel) {
+  const json data = loadData(GetParam().data);
+  const Prepared p = prepareFor(data);
+  ASSERT_EQ(p.rows.size(), data.at("rows").size());
+  for (std::size_t r = 0; r < p.rows.size(); ++r) {
+    const std::unique_ptr<evo::AbstractEvolutionAlgorithm> model = p.rows[r].algorithm.make(1);
+    const std::vector<tasks::RunResult> runs = recordedRuns(data["rows"][r]);
+    for (const tasks::RunResult& run : runs) {
+      const auto [least, most] = tasks::runEvaluationBounds(*model, run.generations, run.solved);
+      EXPECT_TRUE(run.evaluations >= least && run.evaluations <= most)
+          << GetParam().data << ".json row " << r << " run " << run.run << ": " << run.generations << " generations, "
+          << run.evaluations << " evaluations; the model allows " << least << " to " << most;
+    }
+  }
+}
+
 // docs/results/README.md's index gives every file's solved runs over all rows.
 TEST_P(Results, IndexShowsTheSolvedTotal) {
   const json data = loadData(GetParam().data);

@@ -476,3 +476,85 @@ TEST(EvoCli, ExperimentReuseChecksTheFileAndRecordsItsHash) {
   EXPECT_EQ(zero.exitCode, 2) << zero.output;
   EXPECT_NE(zero.output.find("expected at least one evaluated network"), std::string::npos) << zero.output;
 }
+
+// Every algorithm's runs in a --reuse file must fit its population model: the
+// evaluations a run can have after the generations it completed
+// (docs/experiments.md, "--reuse"). A run other than the re-run one, with its
+// evaluations lowered (an unsolved one also marked solved, since an unsolved
+// run must be at the cap), is refused before anything runs, naming the file,
+// the row and run, what was found and the range expected.
+TEST(EvoCli, ExperimentReuseRefusesEvaluationsOutsideTheAlgorithmsPopulationModel) {
+  const fs::path dir = scratch("reuse_model");
+  const std::string exp = (dir / "all.json").string();
+  std::ofstream(exp) << R"({
+  "title": "every algorithm", "task": "spv", "runs": 3, "seed": 5, "max_evaluations": 700,
+  "rows": [
+    {"algorithm": "random-search", "params": {"PopulationSize": "5"}},
+    {"algorithm": "gnarl-classic", "params": {"PopulationSize": "15"}},
+    {"algorithm": "gnarl-island", "params": {"PopulationSize": "10"}},
+    {"algorithm": "neat", "params": {"PopulationSize": "20"}},
+    {"algorithm": "one-neat", "params": {"PopulationSize": "20"}},
+    {"algorithm": "eant", "params": {"mu": "2", "lambda": "3", "N": "3", "PopulationSize": "12"}},
+    {"algorithm": "eant", "params": {"mu": "2", "lambda": "3", "N": "3", "PopulationSize": "12",
+                                     "Exploitation": "cma-es"}},
+    {"algorithm": "cma-es", "params": {"PopulationSize": "6"}},
+    {"algorithm": "cosyne", "params": {"PopulationSize": "8"}}
+  ]
+})";
+  const fs::path earlier = dir / "earlier.json";
+  const Result first = runAnnevo("experiment " + exp + " --json " + earlier.string());
+  ASSERT_EQ(first.exitCode, 0) << first.output;
+  const json good = json::parse(readFile(earlier));
+  ASSERT_EQ(good["rows"].size(), 9u);
+
+  // The untampered file passes: every real run fits.
+  const Result ok = runAnnevo("experiment " + exp + " --reuse " + earlier.string());
+  ASSERT_EQ(ok.exitCode, 0) << ok.output;
+  EXPECT_NE(ok.output.find("27 of 27 runs copied"), std::string::npos) << ok.output;
+
+  for (std::size_t r = 0; r < good["rows"].size(); ++r) {
+    // The run with the most generations among runs 1 and 2 (run 0 is re-run).
+    const json& runs = good["rows"][r]["runs"];
+    const std::size_t k = runs[2]["generations"] > runs[1]["generations"] ? 2 : 1;
+    const std::uint64_t generations = runs[k]["generations"].get<std::uint64_t>();
+    const std::string algorithm = good["rows"][r]["setting"]["algorithm"];
+    ASSERT_GE(generations, 2u) << "row " << r << " (" << algorithm << "): no run long enough to tamper with";
+    json j = good;
+    j["rows"][r]["runs"][k]["evaluations"] = generations;  // one network per generation
+    j["rows"][r]["runs"][k]["solved"] = true;
+    const std::string name = "lowered" + std::to_string(r) + ".json";
+    std::ofstream(dir / name) << j.dump(2);
+    const Result bad = runAnnevo("experiment " + exp + " --reuse " + (dir / name).string());
+    EXPECT_EQ(bad.exitCode, 2) << algorithm << "\n" << bad.output;
+    const std::string where = name + ": --reuse: rows[" + std::to_string(r) + "].runs[" + std::to_string(k) +
+                              "]: a solved run with " + std::to_string(generations) + " generations and " +
+                              std::to_string(generations) + " evaluations; " + algorithm +
+                              " with this setting evaluates ";
+    EXPECT_NE(bad.output.find(where), std::string::npos) << where << "\n" << bad.output;
+    EXPECT_EQ(bad.output.find("runs copied"), std::string::npos) << bad.output;  // refused before any run
+  }
+
+  // Random search's range is exact: a solved run that completed g generations
+  // of 5 evaluated 5 g + 1 to 5 g + 5 networks.
+  const json& runs = good["rows"][0]["runs"];
+  std::size_t k = 1;
+  for (; k < runs.size() && !(runs[k]["solved"] && runs[k]["generations"] > 0); ++k) {
+  }
+  ASSERT_LT(k, runs.size()) << "no solved random-search run after the first generation";
+  const std::uint64_t g = runs[k]["generations"].get<std::uint64_t>();
+  EXPECT_GT(runs[k]["evaluations"].get<std::uint64_t>(), 5 * g);
+  EXPECT_LE(runs[k]["evaluations"].get<std::uint64_t>(), 5 * g + 5);
+  auto withEvaluations = [&](std::uint64_t evaluations) {
+    json j = good;
+    j["rows"][0]["runs"][k]["evaluations"] = evaluations;
+    std::ofstream(dir / "edge.json") << j.dump(2);
+    return runAnnevo("experiment " + exp + " --reuse " + (dir / "edge.json").string());
+  };
+  const std::string range = std::to_string(5 * g + 1) + " to " + std::to_string(5 * g + 5) + " networks";
+  const Result below = withEvaluations(5 * g), above = withEvaluations(5 * g + 6);
+  EXPECT_EQ(below.exitCode, 2) << below.output;
+  EXPECT_NE(below.output.find(range), std::string::npos) << range << "\n" << below.output;
+  EXPECT_EQ(above.exitCode, 2) << above.output;
+  EXPECT_NE(above.output.find(range), std::string::npos) << range << "\n" << above.output;
+  EXPECT_EQ(withEvaluations(5 * g + 1).exitCode, 0);  // inside: only a re-run could tell
+}
