@@ -459,9 +459,19 @@ std::vector<std::optional<RunResult>> ReusedRuns::knownRuns(const Benchmark& row
   const Setting& s = row.setting;
   std::vector<std::optional<RunResult>> known(s.runs);
   const json key = withoutRunsAndCap(row.settingJson());
+  // Parameters an algorithm gained after a file was written are absent from
+  // its rows; their defaults keep the behaviour the algorithm had before.
+  const annevo::ParamMap defaults =
+      annevo::parseParams(row.algorithm.info().params, {}, annevo::ParamOrigin{"algorithm " + s.algorithm}).values();
+  auto withDefaults = [&](json earlier) {
+    if (earlier.contains("params") && earlier["params"].is_object() && earlier.value("algorithm", "") == s.algorithm)
+      for (const auto& [name, text] : defaults)
+        if (!earlier["params"].contains(name)) earlier["params"][name] = text;
+    return earlier;
+  };
   for (std::size_t i = 0; i < rows_.size(); ++i) {
     const PreviousRow& previous = rows_[i];
-    if (previous.key != key) continue;
+    if (withDefaults(previous.key) != key) continue;
     std::unique_ptr<evo::AbstractEvolutionAlgorithm> model;  // the row's algorithm, for its counting
     for (std::size_t r = 0; r < s.runs; ++r) {
       const std::uint64_t runSeed = annevo::deriveSeed(s.seed, {r});

@@ -269,6 +269,21 @@ TEST_P(Results, RecordedEvaluationsFitThePopulationModel) {
   }
 }
 
+// `annevo experiment FILE --reuse data/NAME.json` copies every stored run:
+// the settings match row for row (parameters added since the file was written
+// read with their defaults) and every run passes the file checks.
+TEST_P(Results, ReuseOfTheStoredFileCopiesEveryRun) {
+  const json data = loadData(GetParam().data);
+  const Prepared p = prepareFor(data);
+  const tasks::ReusedRuns reused((kResults / "data" / (GetParam().data + ".json")).string());
+  for (std::size_t r = 0; r < p.rows.size(); ++r) {
+    const std::vector<std::optional<tasks::RunResult>> known = reused.knownRuns(p.rows[r]);
+    const auto copied = std::count_if(known.begin(), known.end(), [](const auto& k) { return k.has_value(); });
+    EXPECT_EQ(static_cast<std::size_t>(copied), data["rows"][r]["runs"].size())
+        << GetParam().data << ".json row " << r << ": " << copied << " of " << known.size() << " runs copied";
+  }
+}
+
 // docs/results/README.md's index gives every file's solved runs over all rows.
 TEST_P(Results, IndexShowsTheSolvedTotal) {
   const json data = loadData(GetParam().data);
