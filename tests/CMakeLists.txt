@@ -15,7 +15,7 @@ endfunction()
 annevo_test_folder(annevo annevo_core)
 annevo_test_folder(ann rtnn)
 annevo_test_folder(evo evo tasks rtnn)
-annevo_test_folder(tasks tasks rtnn)
+annevo_test_folder(tasks tasks rtnn annevo_run)
 annevo_test_folder(tools rtnn)
 # The exported C (annevo net export), compiled with the system's C compilers.
 annevo_test_folder(export rtnn)

@@ -1,17 +1,14 @@
 // SHA-256 of bytes and files (file_hash.h).
 #include "file_hash.h"
 
-#include <fcntl.h>
 #include <openssl/evp.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
-#include <cerrno>
-#include <cstring>
+#include <cstdint>
 #include <memory>
-#include <vector>
+#include <stdexcept>
 
 #include "annevo/error.h"
+#include "annevo/files.h"
 
 namespace annevo::run {
 
@@ -50,31 +47,10 @@ std::string sha256Hex(const void* data, std::size_t size) {
 }
 
 std::string sha256File(const std::string& path) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0)
-    throw UserError(std::string("cannot read the file to hash it: ") + std::strerror(errno), path);
-  if (!S_ISREG(st.st_mode)) throw UserError("is not a regular file; expected a file to hash", path);
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) throw UserError(std::string("cannot read the file to hash it: ") + std::strerror(errno), path);
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    ::close(fd);
-    throw UserError("is not a regular file; expected a file to hash", path);
-  }
-  Digest ctx = newDigest();
-  std::vector<char> buffer(1 << 16);
-  for (;;) {
-    const ssize_t n = ::read(fd, buffer.data(), buffer.size());
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const int err = errno;
-      ::close(fd);
-      throw UserError(std::string("reading the file to hash it failed: ") + std::strerror(err), path);
-    }
-    if (n == 0) break;
-    EVP_DigestUpdate(ctx.get(), buffer.data(), static_cast<std::size_t>(n));
-  }
-  ::close(fd);
-  return finish(ctx.get());
+  // The one file reader (annevo/files.h): a regular file, checked before it
+  // is opened; the largest any input may be (a plugin: 1 GiB).
+  const std::string bytes = readFile(path, "a file to hash", std::uintmax_t{1} << 30);
+  return sha256Hex(bytes.data(), bytes.size());
 }
 
 }  // namespace annevo::run

@@ -10,9 +10,10 @@ namespace annevo::run {
 
 std::string sha256Hex(const void* data, std::size_t size);
 
-// The hash of a regular file's content. Throws annevo::UserError naming the
-// file when it cannot be read or is not a regular file (nothing that is not
-// a regular file is opened, so a FIFO cannot block).
+// The hash of a regular file's content, read by annevo::readFile (at most
+// 1 GiB). Throws annevo::UserError naming the file when it cannot be read or
+// is not a regular file (nothing that is not a regular file is opened, so a
+// FIFO cannot block).
 std::string sha256File(const std::string& path);
 
 }  // namespace annevo::run

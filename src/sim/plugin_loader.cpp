@@ -1,8 +1,9 @@
 // swarmsim host internals — loading plugin libraries (see plugin_loader.h).
 //
-// 1. stat: a regular file (a FIFO, a device or a folder is refused by name,
-//    before it is opened; open uses O_NONBLOCK and fstat checks again);
-// 2. read it whole (at most kMaxPluginBytes) and hash the bytes (SHA-256);
+// 1. annevo::readFile (annevo/files.h): a regular file (a FIFO, a device or
+//    a folder is refused by name, before it is opened), read whole, at most
+//    kMaxPluginBytes;
+// 2. hash the bytes (SHA-256);
 // 3. libelf on those bytes: ELF, this machine's class and e_machine, ET_DYN,
 //    a .dynsym (SHT_DYNSYM) section defining CreatePluginEntryPoint as a
 //    global function;
@@ -11,13 +12,9 @@
 
 #include <dlfcn.h>
 #include <elf.h>
-#include <fcntl.h>
 #include <gelf.h>
 #include <libelf.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
-#include <cerrno>
 #include <cstring>
 #include <map>
 #include <mutex>
@@ -30,7 +27,7 @@ namespace sim::detail {
 
 namespace {
 
-constexpr off_t kMaxPluginBytes = off_t(1) << 30;  // 1 GiB: far above any plugin
+constexpr std::uintmax_t kMaxPluginBytes = std::uintmax_t{1} << 30;  // 1 GiB: far above any plugin
 
 #if defined(__x86_64__)
 constexpr int kMachine = EM_X86_64;
@@ -45,44 +42,17 @@ constexpr int kMachine = -1;  // not checked
 #endif
 constexpr int kClass = sizeof(void*) == 8 ? ELFCLASS64 : ELFCLASS32;
 
-const char* kExpected = "; expected a plugin: an ELF shared library (.so) built against the swarmsim SDK";
+const char* kExpectedPlugin = "a plugin: an ELF shared library (.so) built against the swarmsim SDK";
 
-std::string kindOf(mode_t mode) { return annevo::fileKindText(mode); }
-
+// The plugin's bytes, read by the one file reader (annevo/files.h: a regular
+// file, checked before it is opened), at most 1 GiB; its errors name the
+// scenario line that named the plugin.
 std::string readPlugin(const std::string& path, const std::string& file, int line) {
-  auto fail = [&](const std::string& what) {
-    return annevo::UserError("plugin library '" + path + "': " + what + kExpected, file, line);
-  };
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) throw fail(std::string("cannot read it: ") + std::strerror(errno));
-  if (!S_ISREG(st.st_mode)) throw fail("is " + kindOf(st.st_mode));
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) throw fail(std::string("cannot open it: ") + std::strerror(errno));
-  std::string bytes;
-  int err = 0;
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    ::close(fd);
-    throw fail("is not a regular file");
+  try {
+    return annevo::readFile(path, kExpectedPlugin, kMaxPluginBytes);
+  } catch (const annevo::UserError& e) {
+    throw annevo::UserError("plugin library '" + path + "': " + e.message(), file, line);
   }
-  if (st.st_size > kMaxPluginBytes) {
-    ::close(fd);
-    throw fail("is " + std::to_string(st.st_size) + " bytes, more than the 1 GiB a plugin may have");
-  }
-  bytes.resize(static_cast<std::size_t>(st.st_size));
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::read(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      err = n < 0 ? errno : 0;
-      break;
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  ::close(fd);
-  if (err) throw fail(std::string("reading it failed: ") + std::strerror(err));
-  bytes.resize(done);
-  return bytes;
 }
 
 // Step 3 on the bytes read; "" when they are a plugin, else what is wrong.
@@ -147,7 +117,9 @@ std::string checkPluginFile(const std::string& path, const std::string& file, in
   const std::string sha = annevo::run::sha256Hex(bytes.data(), bytes.size());
   if (const std::string problem = elfProblem(bytes); !problem.empty()) {
     const bool full = problem.rfind("does not export", 0) == 0;
-    throw annevo::UserError("plugin library '" + path + "' " + problem + (full ? "" : kExpected), file, line);
+    throw annevo::UserError(
+        "plugin library '" + path + "' " + problem + (full ? "" : std::string("; expected ") + kExpectedPlugin), file,
+        line);
   }
   return sha;
 }
