@@ -74,6 +74,7 @@ const std::vector<Published>& published() {
       {"table_A_2_3", "gnarl_A_2_3", PageKind::Table, ""},
       {"table_6_9", "one_neat_6_9", PageKind::Table, ""},
       {"random_search_spv", "random_search_spv", PageKind::Table, ""},
+      {"random_search_spv_latched", "random_search_spv", PageKind::Table, ""},
       {"dpnv_random_search", "dpnv-difficulty", PageKind::Table, ""},
       {"dpnv_cosyne", "efficiency", PageKind::Script, "efficiency.py"},
       {"dpnv_neat", "efficiency", PageKind::Script, "efficiency.py"},
