@@ -14,10 +14,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -332,6 +334,52 @@ TEST(ResultFiles, Table65IsTableA13sMedians) {
             annevo::numberText(*sum.medianEvaluations, 6) + " | " + annevo::numberText(*ref, 6) + " | " + ratio + " |";
     EXPECT_NE(std::find(page.begin(), page.end(), line), page.end()) << "eant_table_6_5.md has no line " << line;
   }
+}
+
+// The figures docs/results/eant.md's prose gives are what the stored runs
+// give (whitespace, such as a line break inside a phrase, is ignored).
+TEST(ResultFiles, EantProseFiguresAreTheStoredRuns) {
+  std::string prose;
+  for (char c : readFile(kResults / "eant.md"))
+    if (!std::isspace(static_cast<unsigned char>(c)) || (!prose.empty() && prose.back() != ' '))
+      prose += std::isspace(static_cast<unsigned char>(c)) ? ' ' : c;
+  auto rows = [](const std::string& name) { return loadData(name).at("rows"); };
+  auto solvedOfRuns = [&](const std::string& name) {
+    long long solved = 0, runs = 0;
+    for (const json& row : rows(name)) {
+      solved += row.at("summary").at("solved").get<long long>();
+      runs += row.at("summary").at("runs").get<long long>();
+    }
+    return withThousands(solved) + " of " + withThousands(runs);
+  };
+  auto range = [&](const std::string& name, const char* key) {
+    long long lo = std::numeric_limits<long long>::max(), hi = std::numeric_limits<long long>::min();
+    for (const json& row : rows(name)) {
+      const long long v = std::llround(row.at("summary").at(key).get<double>());
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+    return std::make_pair(lo, hi);
+  };
+  auto mean = [&](const std::string& name, std::size_t r) {
+    return withThousands(std::llround(rows(name).at(r).at("summary").at("mean").get<double>()));
+  };
+  const json t64 = rows("table_6_4"), t63 = rows("table_6_3");
+  const auto [medianLo, medianHi] = range("table_A_1_3", "median");
+  const auto [solvedLo, solvedHi] = range("table_A_1_3", "solved");
+  const long long worst63 = range("table_6_3", "solved").first;
+  const std::vector<std::string> figures = {
+      "A.1.1 (linear) solves " + solvedOfRuns("table_A_1_1") + " runs",
+      "A.1.2 (tanh) solves " + solvedOfRuns("table_A_1_2") + ":",
+      "our medians " + withThousands(medianLo) + "-" + withThousands(medianHi),
+      std::to_string(solvedLo) + "-" + std::to_string(solvedHi) + " of 30 in every row of A.1.3",
+      "6.4: " + std::to_string(t64.at(0).at("summary").at("solved").get<int>()) + "/30 solved at scale 1",
+      "the mean falls from " + mean("table_6_4", 0) + " to " + mean("table_6_4", t64.size() - 1),
+      "0 hidden nodes at start is the worst row of table 6.3 (" +
+          std::to_string(t63.at(0).at("summary").at("solved").get<int>()) + "/30)",
+  };
+  EXPECT_EQ(t63.at(0).at("summary").at("solved").get<long long>(), worst63) << "row 0 of table 6.3 is not the worst";
+  for (const std::string& f : figures) EXPECT_NE(prose.find(f), std::string::npos) << "eant.md does not say: " << f;
 }
 
 TEST(ResultFiles, AllResultFilesAreChecked) {
