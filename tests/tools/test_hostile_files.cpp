@@ -114,7 +114,12 @@ TEST(HostileFiles, AJsonOnAFullDiskSaysWhyAndKeepsTheOldFile) {
   const Result r = runAnnevo("benchmark --task spv --algorithm random-search --runs 300 --max-evaluations 2 --json " +
                              disk.file("out.json"));
   EXPECT_EXIT2_WITH(r, disk.file("out.json") + ": --json: cannot write: No space left on device");
-  EXPECT_EQ(namesIn(disk.path()), std::vector<std::string>{"out.json"});
+  // The run manifest beside it (written before the runs; the full disk keeps
+  // its "running") does not say "finished".
+  EXPECT_EQ(namesIn(disk.path()), (std::vector<std::string>{"out.json", "out.manifest.json"}));
+  std::ifstream manifest(disk.file("out.manifest.json"));
+  const std::string manifestText((std::istreambuf_iterator<char>(manifest)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(manifestText.find("\"ended\": \"finished\""), std::string::npos) << manifestText;
   std::ifstream in(disk.file("out.json"));
   std::string old;
   in >> old;
