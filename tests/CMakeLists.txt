@@ -75,6 +75,10 @@ if(TARGET test_tools AND TARGET annevo)
   add_test(NAME experiment_resume COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/experiment_resume.py
                                           ${PROJECT_BINARY_DIR} 10)
   set_tests_properties(experiment_resume PROPERTIES LABELS tools TIMEOUT 300)
+  # --progress auto|always|never of annevo and swarmsim, with stderr a pty or a pipe.
+  add_test(NAME progress COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/progress.py ${PROJECT_BINARY_DIR}
+                                 ${PROJECT_SOURCE_DIR})
+  set_tests_properties(progress PROPERTIES LABELS tools TIMEOUT 300)
 endif()
 if(TARGET test_export AND TARGET annevo)
   add_dependencies(test_export annevo)

@@ -54,6 +54,7 @@
 #include "manifest.h"
 #include "offline.h"
 #include "plugin_loader.h"
+#include "progress.h"
 #include "scene_recorder.h"
 #include "seeds.h"
 #include "simulation.h"
@@ -88,6 +89,7 @@ struct Options {
   std::uint64_t sceneEvery = 0;
   bool gui = false, quiet = false, rays = false;
   bool force = false;  // --force: write into a non-empty --output folder
+  annevo::cli::ProgressMode progress = annevo::cli::ProgressMode::Auto;
   bool ros = false;
   double rosTimeout = 10;
   unsigned workers = 1;          // --workers: seeds at once, or offline evaluation processes
@@ -320,9 +322,9 @@ int run(const Options& o) {
   if (every > 0) snapshot();
 #endif
 
-  const bool progress = !o.quiet && isatty(STDERR_FILENO);
+  // --progress (annevo::cli::Progress); --quiet is never.
+  annevo::cli::Progress progress(o.quiet ? annevo::cli::ProgressMode::Never : o.progress, "swarmsim: ");
   const auto start = std::chrono::steady_clock::now();
-  auto lastPrint = start;
   // In the window, about real time: enough ticks per frame for 1/60 s.
   const std::uint64_t perFrame = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround((1.0 / 60) / dt)));
   std::uint64_t done = 0;
@@ -383,19 +385,20 @@ int run(const Options& o) {
 #else
     (void)perFrame;
 #endif
-    if (progress && (done & 255) == 0) {
-      const auto now = std::chrono::steady_clock::now();
-      if (now - lastPrint > std::chrono::milliseconds(500)) {
-        lastPrint = now;
-        const double wall = std::chrono::duration<double>(now - start).count();
-        std::fprintf(stderr, "\rswarmsim: tick %llu/%llu (%.0f%%), %.0f steps/s   ", (unsigned long long)done,
-                     (unsigned long long)total, 100.0 * done / total, done / wall);
-      }
+    if ((done & 63) == 0 && progress.due()) {
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      char text[200];
+      std::snprintf(text, sizeof text, "%.1f of %.1f s simulated (%.0f%%), tick %llu, %.0f steps/s, %.2fx real time",
+                    simulation.time(), static_cast<double>(total) * dt, 100.0 * static_cast<double>(done) / total,
+                    static_cast<unsigned long long>(done), done / wall, simulation.time() / wall);
+      progress.show(std::string(text) + ", about " +
+                    annevo::cli::durationText(wall * static_cast<double>(total - done) / static_cast<double>(done)) +
+                    " to go");
     }
   }
   simulation.finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (progress) std::fprintf(stderr, "\r%70s\r", "");
+  progress.clear();
 #ifdef SWARMSIM_HAVE_RENDER
   if (!o.screenshot.empty()) pictures->writeScreenshot(o.screenshot);
   // The window closes when the run ends (--seconds, --steps, <World duration>).
@@ -473,6 +476,7 @@ int main(int argc, char** argv) {
       ->check(annevo::cli::fileName());
   app.add_flag("--rays", o.rays, "Draw sensor rays in pictures");
   app.add_flag("--quiet", o.quiet, "No progress line or summary");
+  annevo::cli::addProgressFlag(app, o.progress);
   app.add_flag("--ros", o.ros,
                "Robots with external=\"true\" take their controller from ROS topics, at simulated time "
                "(docs/real-robot.md)");

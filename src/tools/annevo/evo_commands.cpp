@@ -32,6 +32,7 @@
 #include "distributed/runs.h"
 #include "evo/factory.h"
 #include "manifest.h"
+#include "progress.h"
 #include "tasks/experiment.h"
 #include "tasks/resume.h"
 #include "tasks/runner.h"
@@ -133,39 +134,35 @@ class RunManifest {
   bool started_ = false, ended_ = false;
 };
 
-// --- progress on stderr, only when stdout (and stderr) are a terminal --------------
+// --- progress on stderr (annevo::cli::Progress: --progress auto|always|never) ---------
 
 class ProgressLine {
  public:
-  explicit ProgressLine(std::string prefix)
-      : prefix_(std::move(prefix)), enabled_(isatty(STDOUT_FILENO) && isatty(STDERR_FILENO)) {}
-  ~ProgressLine() { clear(); }
+  explicit ProgressLine(annevo::cli::ProgressMode mode)
+      : line_(mode, "annevo: "), start_(std::chrono::steady_clock::now()) {}
 
   tasks::ProgressCallback callback() {
-    if (!enabled_) return {};
+    if (!line_.enabled()) return {};
     return [this](const tasks::Progress& p) {
-      const auto now = std::chrono::steady_clock::now();
-      if (p.runsDone != p.runs && now - last_ < std::chrono::milliseconds(200)) return;
-      last_ = now;
-      std::fprintf(stderr, "\r%sruns %zu/%zu done, %llu evaluations", prefix_.c_str(), p.runsDone, p.runs,
-                   static_cast<unsigned long long>(p.evaluations));
-      std::fflush(stderr);
-      shown_ = true;
+      const bool end = p.runsDone == p.runs;
+      if (!end && !line_.due()) return;
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+      std::string text = "runs " + std::to_string(p.runsDone) + "/" + std::to_string(p.runs) + " done, " +
+                         std::to_string(p.evaluations) + " evaluations, " + annevo::cli::durationText(elapsed);
+      // From the runs done so far: runs differ in length, so this is a rough guide.
+      if (p.runsDone > 0 && !end)
+        text += ", about " +
+                annevo::cli::durationText(elapsed * static_cast<double>(p.runs - p.runsDone) /
+                                          static_cast<double>(p.runsDone)) +
+                " to go";
+      line_.show(text, end);
     };
   }
-
-  void clear() {
-    if (!shown_) return;
-    std::fprintf(stderr, "\r\033[K");
-    std::fflush(stderr);
-    shown_ = false;
-  }
+  void clear() { line_.clear(); }
 
  private:
-  std::string prefix_;
-  bool enabled_;
-  bool shown_ = false;
-  std::chrono::steady_clock::time_point last_{};
+  annevo::cli::Progress line_;
+  std::chrono::steady_clock::time_point start_;
 };
 
 // --- annevo algorithms ----------------------------------------------------------
@@ -204,6 +201,7 @@ struct BenchmarkCommand {
   std::vector<std::string> params;  // NAME=VALUE
   std::string jsonOut;
   std::string winnersDir;
+  annevo::cli::ProgressMode progress = annevo::cli::ProgressMode::Auto;
   CommandLine line;
 };
 
@@ -231,7 +229,7 @@ void benchmark(const BenchmarkCommand& o) {
 
   std::vector<tasks::RunResult> results;
   {
-    ProgressLine progress("");
+    ProgressLine progress(o.progress);
     std::optional<distributed::RunDispatcher> ranks;  // in an MPI job
     if (cluster.distributed()) ranks.emplace(cluster);
     results =
@@ -302,6 +300,7 @@ struct ExperimentCommand {
   std::string reuseFile;   // --reuse: an earlier --json output whose matching runs are copied
   std::string resumeFile;  // --resume: the --json output of an interrupted run of this experiment
   bool checkOnly = false;  // --check: validate the file, run nothing
+  annevo::cli::ProgressMode progress = annevo::cli::ProgressMode::Auto;
   CommandLine line;
 };
 
@@ -411,7 +410,7 @@ void experiment(const ExperimentCommand& o) {
     writePartial();
   };
   std::vector<std::vector<std::string>> table(rows.size());
-  ProgressLine progress("");
+  ProgressLine progress(o.progress);
   std::size_t printed = 0;
   auto rowDone = [&](std::size_t r, const std::vector<tasks::RunResult>& results) {
     tasks::RowResult done = tasks::rowResult(ex, rows[r], r, results,
@@ -462,6 +461,7 @@ void registerEvoCommands(CLI::App& app, int argc, const char* const* argv) {
     sub->add_option("--save-winners", o->winnersDir,
                     "Write each solved run's winner as DIR/winner-seed-<seed>.dot (DIR's parent must exist)")
         ->check(cli::fileName());
+    annevo::cli::addProgressFlag(*sub, o->progress);
     sub->callback([o] { benchmark(*o); });
   }
 
@@ -487,6 +487,7 @@ void registerEvoCommands(CLI::App& app, int argc, const char* const* argv) {
             ->check(cli::fileName());
     resume->excludes(sub->get_option("--reuse"));
     sub->add_flag("--check", o->checkOnly, "Only check the file (keys, types, tasks, algorithms, parameters)");
+    annevo::cli::addProgressFlag(*sub, o->progress);
     sub->callback([o] { experiment(*o); });
   }
 }
