@@ -338,9 +338,9 @@ void RobotController::receiveNetwork(const std::string& sender, double distance,
       (config_.exchangeAccept == "always" || !lastFitness_ || m->fitness > *lastFitness_))
     taken = algorithm_->receive(m->net, m->fitness, m->age);
   if (!migrations_) return;
-  migrations_->stream() << annevo::numberText(gameManager().time()) << ',' << sender << ',' << robotName() << ','
-                        << annevo::numberText(distance) << ',' << annevo::numberText(m->fitness) << ','
-                        << (taken ? 1 : 0) << '\n';
+  migrations_->stream() << annevo::numberText(gameManager().time()) << ',' << annevo::csvField(sender) << ','
+                        << annevo::csvField(robotName()) << ',' << annevo::numberText(distance) << ','
+                        << annevo::numberText(m->fitness) << ',' << (taken ? 1 : 0) << '\n';
   migrations_->flush();
 }
 

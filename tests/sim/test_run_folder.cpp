@@ -63,21 +63,29 @@ TEST(RunFolder, SeedsIntoAFolderThatHoldsFilesAreRefusedUnlessForced) {
 
 namespace {
 
-// Two e-pucks whose names need quoting in CSV, each evolving with a log.
-std::string quotingScenario(int ticksPerDriver) {
+// Two e-pucks whose names need quoting in CSV, each evolving with a log;
+// with `exchange` they send each other networks (migrations.csv).
+std::string quotingScenario(int ticksPerDriver, bool exchange = false) {
   std::string controllers;
   for (const auto& [name, robot] : {std::pair{"first", "r,0"}, std::pair{"second", "a&quot;b"}})
-    controllers += std::string("<Controller name=\"") + name +
-                   "\" type=\"Plugin:libann.so\" class=\"RobotController\" robotToControl=\"" + robot +
-                   "\"><Param name=\"algorithm\" value=\"random-search\"/><Param name=\"PopulationSize\" "
-                   "value=\"2\"/><Param name=\"fitness\" value=\"obstacle-avoidance\"/><Param name=\"inputs\" "
-                   "value=\"ir,bias\"/><Param name=\"ticksPerDriver\" value=\"" +
-                   std::to_string(ticksPerDriver) + "\"/></Controller>\n";
+    controllers +=
+        std::string("<Controller name=\"") + name +
+        "\" type=\"Plugin:libann.so\" class=\"RobotController\" robotToControl=\"" + robot +
+        "\"><Param name=\"algorithm\" value=\"" + (exchange ? "gnarl-island" : "random-search") +
+        "\"/><Param name=\"PopulationSize\" "
+        "value=\"2\"/><Param name=\"fitness\" value=\"obstacle-avoidance\"/><Param name=\"inputs\" "
+        "value=\"ir,bias\"/><Param name=\"ticksPerDriver\" value=\"" +
+        std::to_string(ticksPerDriver) + "\"/>" +
+        (exchange ? "<Param name=\"exchange\" value=\"true\"/><Param name=\"exchangeInterval\" value=\"1\"/>" : "") +
+        "</Controller>\n";
+  const std::string rab = exchange ? R"(<Sensor type="range-and-bearing" range="0.8" bytes="1024"/>)" : "";
   return R"(<Scenario>
   <World timeStep="0.01" duration="10" seed="1"/>
   <Map width="1" length="1" wallHeight="0.08"/>
-  <Robot type="epuck" name="r,0" x="-0.2" y="0"><Sensor type="infrared" name="ir"/></Robot>
-  <Robot type="epuck" name="a&quot;b" x="0.2" y="0"><Sensor type="infrared" name="ir"/></Robot>
+  <Robot type="epuck" name="r,0" x="-0.2" y="0"><Sensor type="infrared" name="ir"/>)" +
+         rab + R"(</Robot>
+  <Robot type="epuck" name="a&quot;b" x="0.2" y="0" yaw="180"><Sensor type="infrared" name="ir"/>)" +
+         rab + R"(</Robot>
   <Plugin name="libann.so"/>
 )" + controllers +
          "</Scenario>\n";
@@ -89,7 +97,7 @@ std::string pluginFlags() { return " --allow-plugin " + std::string(ANN_PLUGIN);
 
 TEST(RunFolder, RobotNamesWithCommasAndQuotesKeepEveryCsvRowIntact) {
   Folder dir;
-  std::ofstream(dir.file("q.xml")) << quotingScenario(10);
+  std::ofstream(dir.file("q.xml")) << quotingScenario(10, true);
   const Result r = swarmsim(dir.file("q.xml") + pluginFlags() + " --steps 100 --quiet --output " + dir.file("run") +
                             " --trace " + dir.file("trace.csv"));
   ASSERT_EQ(r.code, 0) << r.output;
@@ -106,6 +114,14 @@ TEST(RunFolder, RobotNamesWithCommasAndQuotesKeepEveryCsvRowIntact) {
       ASSERT_FALSE(t.rows.empty()) << file;
       for (const auto& row : t.rows) EXPECT_EQ(row[t.column("robot")], robot) << file;
     }
+  }
+  const std::string migrations = dir.file("run/migrations.csv");
+  const report::CsvTable m = report::parseCsv(contentOf(migrations), migrations);
+  ASSERT_FALSE(m.rows.empty()) << contentOf(migrations);
+  for (const auto& row : m.rows) {
+    const std::string sender = row[m.column("sender")], receiver = row[m.column("receiver")];
+    EXPECT_TRUE((sender == "r,0" && receiver == "a\"b") || (sender == "a\"b" && receiver == "r,0"))
+        << sender << " -> " << receiver;
   }
   // annevo report reads the folder (its reader is the same CSV reader).
   const report::RunFolder in = report::readRunFolder(dir.file("run"));
