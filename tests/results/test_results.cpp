@@ -336,50 +336,86 @@ TEST(ResultFiles, Table65IsTableA13sMedians) {
   }
 }
 
-// The figures docs/results/eant.md's prose gives are what the stored runs
-// give (whitespace, such as a line break inside a phrase, is ignored).
-TEST(ResultFiles, EantProseFiguresAreTheStoredRuns) {
+// The prose of a page with every run of whitespace one space (a phrase may
+// break across lines).
+std::string proseOf(const std::string& page) {
   std::string prose;
-  for (char c : readFile(kResults / "eant.md"))
-    if (!std::isspace(static_cast<unsigned char>(c)) || (!prose.empty() && prose.back() != ' '))
-      prose += std::isspace(static_cast<unsigned char>(c)) ? ' ' : c;
-  auto rows = [](const std::string& name) { return loadData(name).at("rows"); };
-  auto solvedOfRuns = [&](const std::string& name) {
-    long long solved = 0, runs = 0;
-    for (const json& row : rows(name)) {
-      solved += row.at("summary").at("solved").get<long long>();
-      runs += row.at("summary").at("runs").get<long long>();
-    }
-    return withThousands(solved) + " of " + withThousands(runs);
-  };
-  auto range = [&](const std::string& name, const char* key) {
-    long long lo = std::numeric_limits<long long>::max(), hi = std::numeric_limits<long long>::min();
-    for (const json& row : rows(name)) {
-      const long long v = std::llround(row.at("summary").at(key).get<double>());
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
-    }
-    return std::make_pair(lo, hi);
-  };
-  auto mean = [&](const std::string& name, std::size_t r) {
-    return withThousands(std::llround(rows(name).at(r).at("summary").at("mean").get<double>()));
-  };
-  const json t64 = rows("table_6_4"), t63 = rows("table_6_3");
-  const auto [medianLo, medianHi] = range("table_A_1_3", "median");
-  const auto [solvedLo, solvedHi] = range("table_A_1_3", "solved");
-  const long long worst63 = range("table_6_3", "solved").first;
-  const std::vector<std::string> figures = {
-      "A.1.1 (linear) solves " + solvedOfRuns("table_A_1_1") + " runs",
-      "A.1.2 (tanh) solves " + solvedOfRuns("table_A_1_2") + ":",
-      "our medians " + withThousands(medianLo) + "-" + withThousands(medianHi),
-      std::to_string(solvedLo) + "-" + std::to_string(solvedHi) + " of 30 in every row of A.1.3",
-      "6.4: " + std::to_string(t64.at(0).at("summary").at("solved").get<int>()) + "/30 solved at scale 1",
-      "the mean falls from " + mean("table_6_4", 0) + " to " + mean("table_6_4", t64.size() - 1),
-      "0 hidden nodes at start is the worst row of table 6.3 (" +
-          std::to_string(t63.at(0).at("summary").at("solved").get<int>()) + "/30)",
-  };
-  EXPECT_EQ(t63.at(0).at("summary").at("solved").get<long long>(), worst63) << "row 0 of table 6.3 is not the worst";
-  for (const std::string& f : figures) EXPECT_NE(prose.find(f), std::string::npos) << "eant.md does not say: " << f;
+  for (char c : readFile(kResults / (page + ".md"))) {
+    const bool space = std::isspace(static_cast<unsigned char>(c));
+    if (!space || (!prose.empty() && prose.back() != ' ')) prose += space ? ' ' : c;
+  }
+  return prose;
+}
+
+// "1,802 of 2,100": a result file's solved runs of all its runs.
+std::string solvedOfRuns(const std::string& name) {
+  long long solved = 0, runs = 0;
+  const json data = loadData(name);
+  for (const json& row : data.at("rows")) {
+    solved += row.at("summary").at("solved").get<long long>();
+    runs += row.at("summary").at("runs").get<long long>();
+  }
+  return withThousands(solved) + " of " + withThousands(runs);
+}
+
+// The smallest and largest of a summary figure over a file's rows, rounded.
+std::pair<long long, long long> rangeOf(const std::string& name, const char* key) {
+  long long lo = std::numeric_limits<long long>::max(), hi = std::numeric_limits<long long>::min();
+  const json data = loadData(name);
+  for (const json& row : data.at("rows")) {
+    const long long v = std::llround(row.at("summary").at(key).get<double>());
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  return {lo, hi};
+}
+
+std::string rangeText(const std::pair<long long, long long>& r) {
+  return withThousands(r.first) + "-" + withThousands(r.second);
+}
+
+// A row's summary figure, rounded, as "1,234".
+std::string figureOf(const std::string& name, std::size_t row, const char* key) {
+  return withThousands(std::llround(loadData(name).at("rows").at(row).at("summary").at(key).get<double>()));
+}
+
+void expectProseSays(const std::string& page, const std::vector<std::string>& figures) {
+  const std::string prose = proseOf(page);
+  for (const std::string& f : figures) EXPECT_NE(prose.find(f), std::string::npos) << page << ".md does not say: " << f;
+}
+
+// The figures the prose of docs/results/eant.md and the GNARL pages gives are
+// what the stored runs give.
+TEST(ResultFiles, EantProseFiguresAreTheStoredRuns) {
+  const std::size_t last64 = loadData("table_6_4").at("rows").size() - 1;
+  EXPECT_EQ(figureOf("table_6_3", 0, "solved"), std::to_string(rangeOf("table_6_3", "solved").first))
+      << "row 0 of table 6.3 (0 hidden nodes) is not the worst";
+  const auto solvedA13 = rangeOf("table_A_1_3", "solved");
+  expectProseSays(
+      "eant",
+      {
+          "A.1.1 (linear) solves " + solvedOfRuns("table_A_1_1") + " runs",
+          "A.1.2 (tanh) solves " + solvedOfRuns("table_A_1_2") + ":",
+          "our medians " + rangeText(rangeOf("table_A_1_3", "median")),
+          std::to_string(solvedA13.first) + "-" + std::to_string(solvedA13.second) + " of 30 in every row of A.1.3",
+          "6.4: " + figureOf("table_6_4", 0, "solved") + "/30 solved at scale 1",
+          "the mean falls from " + figureOf("table_6_4", 0, "mean") + " to " + figureOf("table_6_4", last64, "mean"),
+          "0 hidden nodes at start is the worst row of table 6.3 (" + figureOf("table_6_3", 0, "solved") + "/30)",
+      });
+}
+
+TEST(ResultFiles, GnarlProseFiguresAreTheStoredRuns) {
+  const auto solvedA21 = rangeOf("table_A_2_1", "solved");
+  expectProseSays("gnarl_A_2_1", {
+                                     solvedOfRuns("table_A_2_1") + " runs solve",
+                                     "(" + std::to_string(solvedA21.first) + "-" + std::to_string(solvedA21.second) +
+                                         " of 30 per row)",
+                                     "took " + rangeText(rangeOf("table_A_2_1", "max")) + " evaluations",
+                                 });
+  expectProseSays("gnarl_A_2_3", {
+                                     figureOf("table_A_2_3", 0, "solved") + "/30 at population 30",
+                                     "Our medians (" + rangeText(rangeOf("table_A_2_3", "median")) + ")",
+                                 });
 }
 
 TEST(ResultFiles, AllResultFilesAreChecked) {
