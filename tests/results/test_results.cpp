@@ -412,6 +412,17 @@ TEST(ResultFiles, GnarlProseFiguresAreTheStoredRuns) {
                                          " of 30 per row)",
                                      "took " + rangeText(rangeOf("table_A_2_1", "max")) + " evaluations",
                                  });
+  long long within100k = 0;  // classic runs solved within island's cap
+  const json a21 = loadData("table_A_2_1");
+  for (const json& row : a21.at("rows"))
+    for (const json& run : row.at("runs"))
+      within100k += run.at("solved").get<bool>() && run.at("evaluations").get<long long>() <= 100000;
+  expectProseSays("gnarl_A_2_2", {
+                                     solvedOfRuns("table_A_2_2") + " runs solved",
+                                     "Our classic GNARL solves " + solvedOfRuns("table_A_2_1") + " runs",
+                                     withThousands(within100k) + " of them within 100,000",
+                                     solvedOfRuns("table_A_2_2_keep") + " runs solve",
+                                 });
   expectProseSays("gnarl_A_2_3", {
                                      figureOf("table_A_2_3", 0, "solved") + "/30 at population 30",
                                      "Our medians (" + rangeText(rangeOf("table_A_2_3", "median")) + ")",
