@@ -432,6 +432,9 @@ TEST(ResultFiles, GnarlProseFiguresAreTheStoredRuns) {
 TEST(ResultFiles, AllResultFilesAreChecked) {
   for (const auto& entry : fs::directory_iterator(kResults / "data")) {
     const std::string name = entry.path().stem().string();
+    // The manifest `annevo experiment --json X.json` writes beside X.json
+    // (machine, times, absolute paths) is not a result file and is not shipped.
+    if (name.ends_with(".manifest")) continue;
     EXPECT_TRUE(std::any_of(published().begin(), published().end(), [&](const Published& p) { return p.data == name; }))
         << "data/" << entry.path().filename().string() << " is not checked: add it to published()";
   }
