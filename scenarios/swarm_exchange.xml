@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!-- Ten e-pucks gathering food in one arena, each evolving its own controller
      online with GNARL island (population 10, 10 s evaluations, no resets), and
-     exchanging networks (docs/swarm-evolution.md): every 5 s each robot
+     exchanging networks (docs/swarm-evolution.md): every 30 s each robot
      broadcasts its best network so far over its range-and-bearing device
      (32 bytes a tick, 0.5 m, 5 % packet loss, so a network takes about 10-20
      ticks), and a robot that hears one completely, from a sender whose
@@ -88,7 +88,7 @@
     <Param name="savePng" value="false"/>
     <Param name="exchange" value="true"/>
     <Param name="exchangeSend" value="best"/>
-    <Param name="exchangeInterval" value="500"/>
+    <Param name="exchangeInterval" value="3000"/>
     <Param name="exchangeAccept" value="better"/>
   </Controller>
   <Controller name="forager1" type="Plugin:libann.so" class="RobotController" robotToControl="r1">
@@ -103,7 +103,7 @@
     <Param name="savePng" value="false"/>
     <Param name="exchange" value="true"/>
     <Param name="exchangeSend" value="best"/>
-    <Param name="exchangeInterval" value="500"/>
+    <Param name="exchangeInterval" value="3000"/>
     <Param name="exchangeAccept" value="better"/>
   </Controller>
   <Controller name="forager2" type="Plugin:libann.so" class="RobotController" robotToControl="r2">
@@ -118,7 +118,7 @@
     <Param name="savePng" value="false"/>
     <Param name="exchange" value="true"/>
     <Param name="exchangeSend" value="best"/>
-    <Param name="exchangeInterval" value="500"/>
+    <Param name="exchangeInterval" value="3000"/>
     <Param name="exchangeAccept" value="better"/>
   </Controller>
   <Controller name="forager3" type="Plugin:libann.so" class="RobotController" robotToControl="r3">
@@ -133,7 +133,7 @@
     <Param name="savePng" value="false"/>
     <Param name="exchange" value="true"/>
     <Param name="exchangeSend" value="best"/>
-    <Param name="exchangeInterval" value="500"/>
+    <Param name="exchangeInterval" value="3000"/>
     <Param name="exchangeAccept" value="better"/>
   </Controller>
   <Controller name="forager4" type="Plugin:libann.so" class="RobotController" robotToControl="r4">
@@ -148,7 +148,7 @@
     <Param name="savePng" value="false"/>
     <Param name="exchange" value="true"/>
     <Param name="exchangeSend" value="best"/>
-    <Param name="exchangeInterval" value="500"/>
+    <Param name="exchangeInterval" value="3000"/>
     <Param name="exchangeAccept" value="better"/>
   </Controller>
   <Controller name="forager5" type="Plugin:libann.so" class="RobotController" robotToControl="r5">
@@ -163,7 +163,7 @@
     <Param name="savePng" value="false"/>
     <Param name="exchange" value="true"/>
     <Param name="exchangeSend" value="best"/>
-    <Param name="exchangeInterval" value="500"/>
+    <Param name="exchangeInterval" value="3000"/>
     <Param name="exchangeAccept" value="better"/>
   </Controller>
   <Controller name="forager6" type="Plugin:libann.so" class="RobotController" robotToControl="r6">
@@ -178,7 +178,7 @@
     <Param name="savePng" value="false"/>
     <Param name="exchange" value="true"/>
     <Param name="exchangeSend" value="best"/>
-    <Param name="exchangeInterval" value="500"/>
+    <Param name="exchangeInterval" value="3000"/>
     <Param name="exchangeAccept" value="better"/>
   </Controller>
   <Controller name="forager7" type="Plugin:libann.so" class="RobotController" robotToControl="r7">
@@ -193,7 +193,7 @@
     <Param name="savePng" value="false"/>
     <Param name="exchange" value="true"/>
     <Param name="exchangeSend" value="best"/>
-    <Param name="exchangeInterval" value="500"/>
+    <Param name="exchangeInterval" value="3000"/>
     <Param name="exchangeAccept" value="better"/>
   </Controller>
   <Controller name="forager8" type="Plugin:libann.so" class="RobotController" robotToControl="r8">
@@ -208,7 +208,7 @@
     <Param name="savePng" value="false"/>
     <Param name="exchange" value="true"/>
     <Param name="exchangeSend" value="best"/>
-    <Param name="exchangeInterval" value="500"/>
+    <Param name="exchangeInterval" value="3000"/>
     <Param name="exchangeAccept" value="better"/>
   </Controller>
   <Controller name="forager9" type="Plugin:libann.so" class="RobotController" robotToControl="r9">
@@ -223,7 +223,7 @@
     <Param name="savePng" value="false"/>
     <Param name="exchange" value="true"/>
     <Param name="exchangeSend" value="best"/>
-    <Param name="exchangeInterval" value="500"/>
+    <Param name="exchangeInterval" value="3000"/>
     <Param name="exchangeAccept" value="better"/>
   </Controller>
 </Scenario>
