@@ -177,6 +177,9 @@ class RTNN {
   const Neuron& neuron(int id) const { return neurons_[indexOf(id)]; }
   // The id the next addHiddenNeuron() without an explicit id will receive.
   int nextId() const { return nextId_; }
+  // Sets that id (restoring a saved network); throws std::invalid_argument
+  // unless `id` is above every neuron id.
+  void setNextId(int id);
 
   // --- editing (every edit invalidates the compiled form) -------------------
   // Adds a hidden neuron; returns its id. With `id` given, that id is used

@@ -11,6 +11,7 @@
 // numbers with any standard library.
 #pragma once
 
+#include <array>
 #include <cassert>
 #include <cmath>
 #include <cstdint>
@@ -49,6 +50,27 @@ class Rng {
     std::uint64_t x = seed;
     for (auto& w : s_) w = splitmix64(x);
     hasSpare_ = false;  // a normal cached from the old stream belongs to it
+  }
+
+  // The complete generator state: the xoshiro256** words and the normal that
+  // normal() cached from its last pair (a checkpoint keeps both, so a restored
+  // generator continues the very same stream of bits and of normals).
+  struct State {
+    std::array<std::uint64_t, 4> words{};  // xoshiro256** state; never all zero
+    double spare = 0.0;                    // the cached second normal of a pair
+    bool hasSpare = false;                 // whether the next normal() returns `spare`
+  };
+
+  State state() const { return State{{s_[0], s_[1], s_[2], s_[3]}, spare_, hasSpare_}; }
+
+  // Restores a state returned by state(). All-zero words are no xoshiro state
+  // (the generator would return zeros forever): callers reading a state from a
+  // file check that first (annevo::StateReader::rng does).
+  void setState(const State& state) {
+    assert(state.words[0] | state.words[1] | state.words[2] | state.words[3]);
+    for (int i = 0; i < 4; ++i) s_[i] = state.words[i];
+    spare_ = state.spare;
+    hasSpare_ = state.hasSpare;
   }
 
   static constexpr result_type min() { return 0; }

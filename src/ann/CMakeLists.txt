@@ -5,7 +5,7 @@
 #                (libgvc); an object library, so its definition replaces the
 #                weak one of rtnn_base in every program that links rtnn
 #   rtnn         both (the simulator, the plugin, the annevo tool, the tests)
-add_library(rtnn_base STATIC rtnn.cpp c_export.cpp dot_common.cpp nn_read.cpp nn_write.cpp)
+add_library(rtnn_base STATIC rtnn.cpp rtnn_state.cpp c_export.cpp dot_common.cpp nn_read.cpp nn_write.cpp)
 target_include_directories(rtnn_base PUBLIC ${PROJECT_SOURCE_DIR}/include)
 pkg_check_modules(CGRAPH REQUIRED IMPORTED_TARGET libcgraph)
 target_link_libraries(rtnn_base PUBLIC annevo_core PkgConfig::CGRAPH)

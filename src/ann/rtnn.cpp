@@ -151,6 +151,14 @@ int RTNN::addHiddenNeuron(Activation activation, double theta, std::optional<int
   return newId;
 }
 
+void RTNN::setNextId(int id) {
+  for (const Neuron& n : neurons_)
+    if (n.id >= id)
+      throw std::invalid_argument("next neuron id " + std::to_string(id) + " is not above neuron id " +
+                                  std::to_string(n.id));
+  nextId_ = id;
+}
+
 std::size_t RTNN::removeHiddenNeuron(int id) {
   const std::size_t idx = indexOf(id);
   if (neurons_[idx].type != NeuronType::Hidden)
