@@ -429,6 +429,205 @@ TEST(ResultFiles, GnarlProseFiguresAreTheStoredRuns) {
                                  });
 }
 
+// A row's summary figure (key) divided by the thesis's (its reference), or
+// NaN where either is missing (an unsolved row).
+double ratioOf(const json& row, const char* key) {
+  const json &ours = row.at("summary").at(key), &theirs = row.at("reference")[key];
+  if (!ours.is_number() || !theirs.is_number()) return std::nan("");
+  return ours.get<double>() / theirs.get<double>();
+}
+
+// A figure as the prose writes it, with `decimals` places ("1.4", "42").
+std::string fixed(double v, int decimals) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*f", decimals, v);
+  return text;
+}
+
+// A ratio: one decimal below 10, none from 10 on ("1.4x", "42x").
+std::string ratioText(double v) { return fixed(v, v < 9.95 ? 1 : 0) + "x"; }
+
+// The smallest and largest of fn(row) over the rows where it is a number and
+// keep(index, row) holds.
+template <typename Fn, typename Keep>
+std::pair<double, double> rangeOver(const json& rows, Fn fn, Keep keep) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const double v = fn(rows[r]);
+    if (std::isnan(v) || !keep(r, rows[r])) continue;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  EXPECT_LE(lo, hi) << "no row gives the figure";
+  return {lo, hi};
+}
+
+std::string rangeText(const std::pair<double, double>& r) {
+  return rangeText(std::pair<long long, long long>{std::llround(r.first), std::llround(r.second)});
+}
+
+std::string ratioRange(const std::pair<double, double>& r) { return ratioText(r.first) + "-" + ratioText(r.second); }
+
+// Rounded to `unit` ("29,000").
+std::string roundedTo(double v, long long unit) { return withThousands(std::llround(v / unit) * unit); }
+
+double figure(const json& row, const char* key) {
+  const json& v = row.at("summary").at(key);
+  return v.is_number() ? v.get<double>() : std::nan("");
+}
+double referenceFigure(const json& row, const char* key) { return row.at("reference").at(key).get<double>(); }
+int paramOf(const json& row, const char* name) { return std::stoi(row.at("columns").at(name).get<std::string>()); }
+
+// The ratios (ours against the thesis's) and ranges the GNARL pages' prose
+// gives are what the stored runs and the thesis's figures recorded with them
+// give.
+TEST(ResultFiles, GnarlProseRatiosAreTheStoredRuns) {
+  const auto any = [](std::size_t, const json&) { return true; };
+  const auto meanRatio = [](const json& row) { return ratioOf(row, "mean"); };
+  const auto medianRatio = [](const json& row) { return ratioOf(row, "median"); };
+  const auto median = [](const json& row) { return figure(row, "median"); };
+  const auto mean = [](const json& row) { return figure(row, "mean"); };
+  const auto refMedian = [](const json& row) { return referenceFigure(row, "median"); };
+  const auto refMin = [](const json& row) { return referenceFigure(row, "min"); };
+  const auto minimum = [](const json& row) { return figure(row, "min"); };
+
+  // A.2.1: all rows but the two far off (ratio above 5) are within 1.4x-3.1x.
+  const json a21 = loadData("table_A_2_1").at("rows");
+  std::vector<std::size_t> farOff;
+  int above2 = 0, justAbove2 = 0;
+  for (std::size_t r = 0; r < a21.size(); ++r) {
+    const double v = meanRatio(a21[r]);
+    if (v > 5) farOff.push_back(r);
+    above2 += v > 2;
+    justAbove2 += v > 2 && v <= 5;
+  }
+  ASSERT_EQ(farOff.size(), 2u) << "gnarl_A_2_1.md speaks of two rows far off";
+  const auto near = [&](std::size_t r, const json&) {
+    return std::find(farOff.begin(), farOff.end(), r) == farOff.end();
+  };
+  const auto nearAbove2 = [&](std::size_t r, const json& row) { return near(r, row) && meanRatio(row) > 2; };
+  const auto ourFarMedians = rangeOver(a21, median, [&](std::size_t r, const json& row) { return !near(r, row); });
+  const std::string rowsNear = std::to_string(a21.size() - farOff.size()) + " of " + std::to_string(a21.size());
+  expectProseSays(
+      "gnarl_A_2_1",
+      {
+          "Means " + ratioRange(rangeOver(a21, meanRatio, near)) + " the thesis's in " + rowsNear + " rows",
+          std::to_string(above2) + " of the " + std::to_string(a21.size()) + " rows differ by more than 2x",
+          "nine of them only just",
+          "(" + fixed(rangeOver(a21, meanRatio, nearAbove2).first, 2) + "x-" +
+              fixed(rangeOver(a21, meanRatio, nearAbove2).second, 2) + "x)",
+          "our medians (" + rangeText(rangeOver(a21, median, near)) + ") are " +
+              ratioRange(rangeOver(a21, medianRatio, near)) + " the thesis's (" +
+              rangeText(rangeOver(a21, refMedian, near)) + ")",
+          "links (" + ratioText(meanRatio(a21[farOff[0]])) + ")",
+          "links (" + ratioText(meanRatio(a21[farOff[1]])) + ")",
+          "the thesis's medians are " + withThousands(std::llround(refMedian(a21[farOff[0]]))) + " and " +
+              withThousands(std::llround(refMedian(a21[farOff[1]]))) + " evaluations",
+          "its minima " + withThousands(std::llround(refMin(a21[farOff[0]]))) + " and " +
+              withThousands(std::llround(refMin(a21[farOff[1]]))),
+          "take " + roundedTo(ourFarMedians.first, 1000) + "-" + roundedTo(ourFarMedians.second, 1000) + " (median)",
+          "(row means " + roundedTo(rangeOver(a21, mean, any).first, 1000) + "-" +
+              roundedTo(rangeOver(a21, mean, any).second, 1000) + ")",
+      });
+  EXPECT_EQ(justAbove2, 9) << "gnarl_A_2_1.md: 'nine of them only just'";
+  // The far-off rows are the largest starting networks.
+  EXPECT_EQ(farOff, (std::vector<std::size_t>{a21.size() - 5, a21.size() - 1}));
+
+  // A.2.2: the island runs, with and without KeepEvaluated; the rows whose
+  // networks start without links.
+  const json a22 = loadData("table_A_2_2").at("rows"), keep = loadData("table_A_2_2_keep").at("rows");
+  ASSERT_EQ(a22.size(), a21.size());
+  ASSERT_EQ(keep.size(), a21.size());
+  const auto linkless = [](std::size_t, const json& row) { return paramOf(row, "MaxLinks") == 0; };
+  const auto linked = [&](std::size_t r, const json& row) { return !linkless(r, row); };
+  long long linklessRuns = 0, islandLinkless = 0, keepLinkless = 0, classicLinkless = 0;
+  std::vector<double> unsolvedBest;
+  for (std::size_t r = 0; r < a21.size(); ++r) {
+    for (const json& run : a22[r].at("runs"))
+      if (!run.at("solved").get<bool>()) unsolvedBest.push_back(run.at("best_fitness").get<double>());
+    if (!linkless(r, a21[r])) continue;
+    linklessRuns += a21[r].at("summary").at("runs").get<long long>();
+    classicLinkless += a21[r].at("summary").at("solved").get<long long>();
+    islandLinkless += a22[r].at("summary").at("solved").get<long long>();
+    keepLinkless += keep[r].at("summary").at("solved").get<long long>();
+  }
+  std::sort(unsolvedBest.begin(), unsolvedBest.end());
+  const std::size_t n = unsolvedBest.size();
+  const double unsolvedMedian = n % 2 ? unsolvedBest[n / 2] : (unsolvedBest[n / 2 - 1] + unsolvedBest[n / 2]) / 2;
+  // The three largest KeepEvaluated ratios, and the thesis's medians there.
+  std::vector<std::size_t> byRatio(keep.size());
+  for (std::size_t r = 0; r < keep.size(); ++r) byRatio[r] = r;
+  std::stable_sort(byRatio.begin(), byRatio.end(), [&](std::size_t a, std::size_t b) {
+    const double x = meanRatio(keep[a]), y = meanRatio(keep[b]);
+    return (std::isnan(y) ? -1 : y) < (std::isnan(x) ? -1 : x);
+  });
+  byRatio.resize(3);
+  const auto top = [&](std::size_t r, const json&) {
+    return std::find(byRatio.begin(), byRatio.end(), r) != byRatio.end();
+  };
+  for (std::size_t r : byRatio)
+    EXPECT_GE(paramOf(keep[r], "MinLinks"), 6) << "row " << r << " is not among the most links";
+  const auto solvedCount = [](const json& row) { return figure(row, "solved"); };
+  const auto solvedLinked = rangeOver(keep, solvedCount, linked);
+  const auto linklessRefMeans = rangeOver(
+      a22, [](const json& row) { return referenceFigure(row, "mean"); }, linkless);
+  expectProseSays(
+      "gnarl_A_2_2",
+      {
+          "a median best of " + withThousands(std::llround(unsolvedMedian)) + " steps",
+          "its evaluations are " + ratioRange(rangeOver(a22, meanRatio, any)) + " the thesis's row mean",
+          "the means are " + ratioRange(rangeOver(keep, meanRatio, any)) + " the thesis's",
+          "0/30 in the five rows whose networks start without links",
+          fixed(solvedLinked.first, 0) + "-" + fixed(solvedLinked.second, 0) + "/30 in the others",
+          "largest (" + ratioRange(rangeOver(keep, meanRatio, top)) + ") in the rows with the most links",
+          "the thesis's medians are " + rangeText(rangeOver(keep, refMedian, top)) + " evaluations",
+          std::to_string(islandLinkless) + " of " + std::to_string(linklessRuns) + " runs without the option, " +
+              std::to_string(keepLinkless) + " of " + std::to_string(linklessRuns) + " with it",
+          "classic GNARL solves " + std::to_string(classicLinkless) + " of " + std::to_string(linklessRuns),
+          "island rows need " + rangeText(linklessRefMeans) + " evaluations on average",
+      });
+  EXPECT_EQ(rangeOver(keep, solvedCount, linkless).second, 0) << "a linkless row of KeepEvaluated solved";
+
+  // A.2.3: population size.
+  const json a23 = loadData("table_A_2_3").at("rows");
+  int a23Above2 = 0;
+  std::vector<std::size_t> notAbove2;
+  for (std::size_t r = 0; r < a23.size(); ++r)
+    if (meanRatio(a23[r]) > 2)
+      ++a23Above2;
+    else
+      notAbove2.push_back(r);
+  const auto population = [](const json& row) { return static_cast<double>(paramOf(row, "PopulationSize")); };
+  const auto from = [&](int least) {
+    return [&, least](std::size_t, const json& row) { return population(row) >= least; };
+  };
+  const auto between = [&](int lo, int hi) {
+    return [&, lo, hi](std::size_t, const json& row) { return population(row) >= lo && population(row) <= hi; };
+  };
+  // Generations the thesis's median run took: its median over the population.
+  const auto thesisGenerations = [&](const json& row) { return refMedian(row) / population(row); };
+  const auto flat = rangeOver(a23, median, from(150));
+  const auto largePopulations = rangeOver(a23, thesisGenerations, from(240));
+  ASSERT_EQ(notAbove2.size(), 1u);
+  expectProseSays(
+      "gnarl_A_2_3",
+      {
+          "our means are " + ratioRange(rangeOver(a23, meanRatio, any)) + " the thesis's",
+          std::to_string(a23Above2) + " of the " + std::to_string(a23.size()) +
+              " rows differ by more than a factor of two (all but population " +
+              fixed(population(a23[notAbove2[0]]), 0) + "; populations 150-210 only just, " +
+              ratioRange(rangeOver(a23, meanRatio, between(150, 210))) + ")",
+          "Our medians (" + rangeText(rangeOver(a23, median, any)) + ") are " +
+              ratioRange(rangeOver(a23, medianRatio, any)) + " the thesis's (" +
+              rangeText(rangeOver(a23, refMedian, any)) + ")",
+          "the thesis's medians drop to " + rangeText(rangeOver(a23, refMedian, from(240))),
+          "within " + fixed(largePopulations.first, 0) + "-" + fixed(largePopulations.second, 0) + " generations",
+          "our minima are " + rangeText(rangeOver(a23, minimum, any)),
+          "(about " + roundedTo(flat.first, 1000) + "-" + roundedTo(flat.second, 1000) + " from population 150 on)",
+          "rising to " + fixed(rangeOver(a23, solvedCount, from(120)).first, 0) + "-30/30 from population 120 on",
+      });
+}
+
 TEST(ResultFiles, AllResultFilesAreChecked) {
   for (const auto& entry : fs::directory_iterator(kResults / "data")) {
     const std::string name = entry.path().stem().string();
