@@ -4,7 +4,8 @@
 #   docs/results/simulation_runs.sh BUILD_DIR OUT_DIR [SECONDS]
 # Environment: ALGS (default: all six algorithms below), GNARL_PARAMS (extra
 # <Param> elements for both GNARL variants, e.g. the online settings of
-# docs/results/simulation.md).
+# docs/results/simulation.md), SEEDS (default: 1 2 3 4 5), JOBS (runs at a
+# time, default 2).
 # Variants of the shipped scenarios differ only in the algorithm (EANT gets
 # mu=2, lambda=5 so a population of 10 fits; GNARL on food MaxFitness=10) and run without the early stop
 # (stopEvolutionFitness removed) so that every run has the same length.
@@ -33,10 +34,10 @@ for scen in food_gathering wall_following obstacle_avoidance; do
         -e "s|<Param name=\"algorithm\" value=\"[^\"]*\"/>|<Param name=\"algorithm\" value=\"$alg\"/>$extra|" \
         -e '/stopEvolutionFitness/d' "$SRC/scenarios/$scen.xml" > "$f"
     mkdir -p "$OUT/$scen/$alg"  # swarmsim creates only the seed's own folder
-    for seed in 1 2 3 4 5; do
+    for seed in ${SEEDS:-1 2 3 4 5}; do
       echo "$f $OUT/$scen/$alg/$seed $seed" >> "$jobs"
     done
   done
 done
 # --force: a re-run into the same OUT_DIR replaces its runs.
-xargs -P 2 -L 1 sh -c "\"$BUILD/src/sim/swarmsim\" \"\$0\" --seconds $SECONDS_SIM --seed \"\$2\" --output \"\$1\" --quiet --force" < "$jobs"
+xargs -P "${JOBS:-2}" -L 1 sh -c "\"$BUILD/src/sim/swarmsim\" \"\$0\" --seconds $SECONDS_SIM --seed \"\$2\" --output \"\$1\" --quiet --force" < "$jobs"

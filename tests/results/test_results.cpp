@@ -634,6 +634,12 @@ TEST(ResultFiles, AllResultFilesAreChecked) {
     // The manifest `annevo experiment --json X.json` writes beside X.json
     // (machine, times, absolute paths) is not a result file and is not shipped.
     if (name.ends_with(".manifest")) continue;
+    // simulation.md's stored runs: tests/results/simulation_prefix.sh.
+    if (entry.path().extension() == ".csv") {
+      EXPECT_TRUE(name == "simulation" || name == "simulation_swarm")
+          << "data/" << entry.path().filename().string() << " is not checked: add it to simulation_prefix.sh";
+      continue;
+    }
     EXPECT_TRUE(std::any_of(published().begin(), published().end(), [&](const Published& p) { return p.data == name; }))
         << "data/" << entry.path().filename().string() << " is not checked: add it to published()";
   }
