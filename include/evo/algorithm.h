@@ -11,6 +11,13 @@
 //
 // Every random draw of an algorithm comes from rng(), seeded by the run
 // (STYLE.md 3). Fitness is maximised.
+//
+// Saved state (checkpoints, docs/checkpoints.md "Algorithm state"):
+// saveState() writes everything the run's future depends on — the generator,
+// the counters, the best network, the batch handed out and how far the online
+// interface is into it, the networks waiting from receive(), the population —
+// so that loadState() into a new algorithm of the same setup continues
+// exactly as the saved one would have.
 #pragma once
 
 #include <cstdint>
@@ -24,6 +31,7 @@
 #include "ann/rtnn.h"
 #include "annevo/params.h"
 #include "annevo/rng.h"
+#include "annevo/state_io.h"
 
 namespace evo {
 
@@ -64,7 +72,7 @@ struct CommonConfig {
 class AbstractEvolutionAlgorithm {
  public:
   AbstractEvolutionAlgorithm(Problem problem, CommonConfig common, std::uint64_t seed)
-      : problem_(problem), common_(common), rng_(seed) {}
+      : problem_(problem), common_(common), rng_(seed), seed_(seed) {}
   virtual ~AbstractEvolutionAlgorithm() = default;
   AbstractEvolutionAlgorithm(const AbstractEvolutionAlgorithm&) = delete;
   AbstractEvolutionAlgorithm& operator=(const AbstractEvolutionAlgorithm&) = delete;
@@ -111,8 +119,36 @@ class AbstractEvolutionAlgorithm {
   // the RTNN invariants, a NaN fitness, a call before init(), and networks
   // beyond PopulationSize waiting for the same selection.
   bool receive(const ann::RTNN& net, double senderFitness, std::uint64_t age);
+  // The networks of the last ask() while they await tell() (empty otherwise):
+  // after loadState(), the batch the saved algorithm had handed out.
+  std::span<const ann::RTNN> handedOut() const {
+    return awaitingTell_ ? std::span<const ann::RTNN>(pending_) : std::span<const ann::RTNN>();
+  }
   // Networks taken by receive() since init().
   std::uint64_t receivedCount() const { return received_; }
+
+  // --- saved state (checkpoints) -----------------------------------------------------
+  // Writes the whole state: first the algorithm's name, seed, problem, common
+  // parameters and parameterText() (checked by loadState), then the base's
+  // fields, then the algorithm's own (doSaveState). Allowed at any moment,
+  // also between ask() and tell() and in the middle of an online batch.
+  void saveState(annevo::StateWriter& out) const;
+  // Call on an algorithm built like the saved one — same algorithm, problem,
+  // parameters and seed — after init() (AlgorithmSetup::make(seed) builds and
+  // init()s it): replaces every field with the saved ones, so that every later
+  // ask(), tell(), nextRtnn() and receive() behaves as it would have on the
+  // saved algorithm (the same networks, bit for bit, and the same random
+  // draws). Throws annevo::UserError naming in.source() and the byte for a
+  // state of another algorithm, seed, problem or parameters (the message names
+  // what differs), and for truncated or corrupt bytes. After a throw the
+  // algorithm may hold part of the saved state: build a new one.
+  void loadState(annevo::StateReader& in);
+  // The parameters this algorithm was built with, as "Name=value" lines
+  // (AlgorithmSetup::make sets them from its ParamSet; empty for an algorithm
+  // built directly). Saved, and compared by loadState().
+  void setParameterText(std::string text) { parameterText_ = std::move(text); }
+  const std::string& parameterText() const { return parameterText_; }
+  std::uint64_t seed() const { return seed_; }
 
   // --- progress ------------------------------------------------------------------
   std::size_t generation() const { return generation_; }      // completed generations
@@ -152,12 +188,22 @@ class AbstractEvolutionAlgorithm {
     return false;
   }
 
+  // Implementations: write / read the algorithm's own state (the population,
+  // the networks waiting from receive(), strategies, counters). doLoadState()
+  // reads exactly what doSaveState() wrote, checks it (in.fail() for values
+  // no run can produce) and replaces the fields; the base has read its own
+  // fields already (rng() is the saved generator, handedOut() the saved batch).
+  virtual void doSaveState(annevo::StateWriter& out) const = 0;
+  virtual void doLoadState(annevo::StateReader& in) = 0;
+
   annevo::Rng& rng() { return rng_; }
 
  private:
   Problem problem_;
   CommonConfig common_;
   annevo::Rng rng_;
+  std::uint64_t seed_ = 0;
+  std::string parameterText_;
 
   bool initialised_ = false;
   std::vector<ann::RTNN> pending_;  // networks of the last ask()

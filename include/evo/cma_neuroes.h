@@ -55,6 +55,9 @@ class CmaNeuroEs final : public AbstractEvolutionAlgorithm {
   void doInit() override;
   std::vector<ann::RTNN> doAsk() override;
   bool doTell(std::span<const double> fitness) override;
+  // The IPOP strategy (every CMA-ES field bit-exact) and lambda_0.
+  void doSaveState(annevo::StateWriter& out) const override;
+  void doLoadState(annevo::StateReader& in) override;
 
  private:
   CmaNeuroEsConfig config_;

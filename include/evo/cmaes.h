@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "annevo/rng.h"
+#include "annevo/state_io.h"
 
 namespace evo {
 
@@ -97,6 +98,14 @@ class CmaEs {
   double bestCost() const;                  // over all told costs (infinity before any)
   const std::vector<double>& best() const;  // the candidate with bestCost()
 
+  // Saved state: every field bit-exact — the strategy parameters and
+  // settings, mean, sigma, paths, C and its decomposition (B, D, C^-1/2),
+  // the last ask()'s samples, the termination records. load() replaces this
+  // strategy by the saved one (any dimension); corrupt or inconsistent bytes
+  // are a UserError naming the byte.
+  void save(annevo::StateWriter& out) const;
+  void load(annevo::StateReader& in);
+
  private:
   struct State;
   std::unique_ptr<State> s_;
@@ -128,6 +137,11 @@ class IpopCmaEs {
   const CmaEs& current() const { return run_; }
   std::size_t restarts() const { return restarts_; }  // restarts done
   CmaEsStop lastStop() const { return lastStop_; }    // why the last restart happened
+
+  // Saved state: the current run (CmaEs::save), restarts and the last stop;
+  // the center and the settings are the constructor's.
+  void save(annevo::StateWriter& out) const;
+  void load(annevo::StateReader& in);
 
  private:
   CmaEs start(std::size_t lambda, annevo::Rng& rng) const;

@@ -85,6 +85,9 @@ class Cosyne final : public AbstractEvolutionAlgorithm {
   void doInit() override;
   std::vector<ann::RTNN> doAsk() override;
   bool doTell(std::span<const double> fitness) override;
+  // The subpopulations, which networks are fresh, the stagnation records.
+  void doSaveState(annevo::StateWriter& out) const override;
+  void doLoadState(annevo::StateReader& in) override;
 
  private:
   std::vector<double> network(std::size_t k) const;

@@ -276,6 +276,12 @@ class Population {
   // True if the generation nextGeneration() makes next is an exploration one.
   bool nextIsExploration() const;
 
+  // Saved state (src/evo/eant_state.cpp): the members, the generation and
+  // the CMA-ES exploitation strategies. load() checks every genome
+  // (Genome::validate) and the members' strategy and candidate indices.
+  void save(annevo::StateWriter& out) const;
+  void load(annevo::StateReader& in, const Problem& problem);
+
  private:
   std::vector<std::size_t> ranking() const;  // member indices by fitness, best first
   void exploit(annevo::Rng& rng);
@@ -316,6 +322,9 @@ class Eant : public AbstractEvolutionAlgorithm {
   void doInit() override;
   std::vector<ann::RTNN> doAsk() override;
   bool doTell(std::span<const double> fitness) override;
+  // The population (Population::save) and the members of the batch handed out.
+  void doSaveState(annevo::StateWriter& out) const override;
+  void doLoadState(annevo::StateReader& in) override;
 
  private:
   EANT::EantConfig config_;

@@ -45,7 +45,8 @@ class AlgorithmSetup {
   static AlgorithmSetup fromText(const std::string& algorithm, const ParamMap& params, const Problem& problem,
                                  const annevo::ParamOrigin& origin);
 
-  // Step 3: a new algorithm with its initial population.
+  // Step 3: a new algorithm with its initial population (and its
+  // parameterText(), the values of params(), for saved states).
   std::unique_ptr<AbstractEvolutionAlgorithm> make(std::uint64_t seed) const;
 
   const AlgorithmInfo& info() const { return *info_; }

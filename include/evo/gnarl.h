@@ -179,6 +179,9 @@ class AbstractGnarl : public AbstractEvolutionAlgorithm {
   // Networks received from other robots, waiting for the next selection,
   // each carrying its sender's fitness (at most PopulationSize).
   bool doReceive(const ann::RTNN& net, double senderFitness, std::uint64_t age) override;
+  // The population and the inbox, for doSaveState/doLoadState.
+  void saveMembers(annevo::StateWriter& out) const;
+  void loadMembers(annevo::StateReader& in);
 
   std::deque<Member> pop_;
   std::vector<Member> inbox_;
@@ -210,6 +213,9 @@ class GnarlClassic final : public AbstractGnarl {
   void doInit() override;
   std::vector<ann::RTNN> doAsk() override;
   bool doTell(std::span<const double> fitness) override;
+  // The population, the inbox and the members of the batch handed out.
+  void doSaveState(annevo::StateWriter& out) const override;
+  void doLoadState(annevo::StateReader& in) override;
 
  private:
   std::vector<std::size_t> pending_;  // population indices of the last ask()
@@ -243,6 +249,9 @@ class GnarlIsland final : public AbstractGnarl {
   void doInit() override;
   std::vector<ann::RTNN> doAsk() override;
   bool doTell(std::span<const double> fitness) override;
+  // The population, the inbox and the evaluations into the generation.
+  void doSaveState(annevo::StateWriter& out) const override;
+  void doLoadState(annevo::StateReader& in) override;
 
  private:
   bool keepEvaluated_ = false;

@@ -70,6 +70,11 @@ class Neat final : public SpeciatedAlgorithm<NeatGenome> {
   // the number every minimal genome gives it), weights / WeightScale clipped
   // to WeightCap; thresholds and activations are this run's.
   std::optional<NeatGenome> encode(const ann::RTNN& net) override;
+  void writeGenome(annevo::StateWriter& out, const NeatGenome& genome) const override;
+  NeatGenome readGenome(annevo::StateReader& in) const override;
+  // The innovation record.
+  void saveGenomeState(annevo::StateWriter& out) const override { record_.save(out); }
+  void loadGenomeState(annevo::StateReader& in) override { record_.load(in); }
 
  private:
   NeatConfig config_;

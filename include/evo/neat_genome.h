@@ -93,6 +93,10 @@ class InnovationRecord {
   std::int64_t nextInnovation() const { return nextInnovation_; }
   int nextNodeId() const { return nextNode_; }
 
+  // Saved state: the counters and every remembered link and split.
+  void save(annevo::StateWriter& out) const;
+  void load(annevo::StateReader& in);
+
  private:
   int nextNode_;
   std::int64_t nextInnovation_;
@@ -107,6 +111,14 @@ NeatGenome minimalNeatGenome(const Problem& problem, double weightRange, annevo:
 
 // Empty if the genome satisfies the invariants above, else the first violation.
 std::string checkNeatGenome(const NeatGenome& genome, const Problem& problem);
+
+// Saved state: a genome, every field exact; the read one is checked
+// (checkNeatGenome) and a UserError at the genome's byte if it fails.
+void writeNeatGenome(annevo::StateWriter& out, const NeatGenome& genome);
+NeatGenome readNeatGenome(annevo::StateReader& in, const Problem& problem);
+// A link gene (endpoints, weight, enabled), for NEAT and ONE-NEAT.
+void writeLinkGene(annevo::StateWriter& out, const LinkGene& gene);
+LinkGene readLinkGene(annevo::StateReader& in);
 
 struct NeatCrossoverConfig {
   double averageWeightsProbability = 0.4;  // chance a crossover averages matching weights (else picks one)

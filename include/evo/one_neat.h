@@ -144,6 +144,10 @@ class OneNeat final : public SpeciatedAlgorithm<OneNeatGenome> {
   // neurons keep their identity), weights / WeightScale clipped to WeightCap,
   // gene k on chromosome k mod ChromosomeCount with the initial modifiers.
   std::optional<OneNeatGenome> encode(const ann::RTNN& net) override;
+  // Saved state: the chromosomes (modifiers and genes) and the hidden ids;
+  // a read genome is checked by checkOneNeatGenome.
+  void writeGenome(annevo::StateWriter& out, const OneNeatGenome& genome) const override;
+  OneNeatGenome readGenome(annevo::StateReader& in) const override;
 
  private:
   OneNeatConfig config_;

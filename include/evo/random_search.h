@@ -64,6 +64,9 @@ class RandomSearch final : public AbstractEvolutionAlgorithm {
   void doInit() override { seed_.reset(); }
   std::vector<ann::RTNN> doAsk() override;
   bool doTell(std::span<const double> fitness) override;
+  // The network seedWith() gave, if not handed out yet.
+  void doSaveState(annevo::StateWriter& out) const override;
+  void doLoadState(annevo::StateReader& in) override;
 
  private:
   RandomSearchConfig config_;

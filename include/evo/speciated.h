@@ -19,12 +19,17 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
+#include "ann/rtnn_state.h"
+#include "annevo/state_io.h"
 #include "evo/algorithm.h"
 #include "evo/neat_species.h"
+#include "evo/state_util.h"
 
 namespace evo {
 
@@ -61,6 +66,84 @@ class SpeciatedAlgorithm : public AbstractEvolutionAlgorithm {
   // nullopt if it cannot be one. Called at the selection that takes it in,
   // after beforeBreeding() and the offspring.
   virtual std::optional<Genome> encode(const ann::RTNN& net) = 0;
+  // Saved state: one genome (readGenome checks it, in.fail() if it is not a
+  // genome of this problem), and the subclass's state besides the genomes
+  // (NEAT: its innovation record).
+  virtual void writeGenome(annevo::StateWriter& out, const Genome& genome) const = 0;
+  virtual Genome readGenome(annevo::StateReader& in) const = 0;
+  virtual void saveGenomeState(annevo::StateWriter& /*out*/) const {}
+  virtual void loadGenomeState(annevo::StateReader& /*in*/) {}
+
+  // The generation's genomes, species, stagnation records and received
+  // networks, then saveGenomeState().
+  void doSaveState(annevo::StateWriter& out) const final {
+    out.count(population_.size());
+    for (const Genome& g : population_) writeGenome(out, g);
+    out.count(species_.size());
+    for (const NeatSpecies& s : species_) {
+      out.i64(s.id);
+      out.count(s.members.size());
+      for (const std::size_t m : s.members) out.u64(m);
+      out.f64(s.bestFitness);
+      out.u64(s.lastImprovement);
+    }
+    out.count(inbox_.size());
+    for (const ann::RTNN& net : inbox_) ann::writeRtnn(out, net);
+    out.f64(progress_.bestFitness);
+    out.u64(progress_.lastImprovement);
+    out.i64(nextSpeciesId_);
+    out.u64(generationCount_);
+    saveGenomeState(out);
+  }
+
+  void doLoadState(annevo::StateReader& in) final {
+    std::vector<Genome> population;
+    const std::size_t sizeAt = in.position();
+    const std::size_t size = state::countOf(in, 8);
+    if (!handedOut().empty() && size != handedOut().size())
+      in.failAt(sizeAt, "the " + std::to_string(handedOut().size()) + " genomes of the batch handed out",
+                std::to_string(size));
+    for (std::size_t k = 0; k < size; ++k) population.push_back(readGenome(in));
+    std::vector<NeatSpecies> species(state::countOf(in, 32));
+    std::size_t members = 0;
+    for (NeatSpecies& s : species) {
+      const std::size_t at = in.position();
+      const std::int64_t id = in.i64();
+      if (id < 0 || id > std::numeric_limits<int>::max()) in.failAt(at, "a species id", std::to_string(id));
+      s.id = static_cast<int>(id);
+      s.members.resize(state::countOf(in, 8));
+      for (std::size_t& m : s.members) {
+        const std::size_t mAt = in.position();
+        m = in.u64();
+        if (m >= population.size())
+          in.failAt(mAt, "a member index below " + std::to_string(population.size()), std::to_string(m));
+      }
+      if (s.members.empty()) in.fail("a species with members", "species " + std::to_string(s.id) + " without");
+      members += s.members.size();
+      s.bestFitness = in.f64();
+      s.lastImprovement = in.u64();
+    }
+    if (members != population.size())
+      in.fail(std::to_string(population.size()) + " species members (every genome once)", std::to_string(members));
+    std::vector<ann::RTNN> inbox;
+    const std::size_t waiting = in.count(common().populationSize);
+    for (std::size_t k = 0; k < waiting; ++k) inbox.push_back(state::readNet(in, problem()));
+    PopulationProgress progress;
+    progress.bestFitness = in.f64();
+    progress.lastImprovement = in.u64();
+    const std::size_t idAt = in.position();
+    const std::int64_t nextSpeciesId = in.i64();
+    if (nextSpeciesId < 0 || nextSpeciesId > std::numeric_limits<int>::max())
+      in.failAt(idAt, "the next species id", std::to_string(nextSpeciesId));
+    const std::uint64_t generationCount = in.u64();
+    loadGenomeState(in);
+    population_ = std::move(population);
+    species_ = std::move(species);
+    inbox_ = std::move(inbox);
+    progress_ = progress;
+    nextSpeciesId_ = static_cast<int>(nextSpeciesId);
+    generationCount_ = static_cast<std::size_t>(generationCount);
+  }
 
   bool doReceive(const ann::RTNN& net, double /*senderFitness*/, std::uint64_t /*age*/) final {
     if (inbox_.size() >= common().populationSize) return false;

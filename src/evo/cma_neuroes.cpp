@@ -5,6 +5,8 @@
 #include <limits>
 #include <memory>
 
+#include "evo/state_util.h"
+
 namespace evo {
 
 std::vector<ParamSpec> CmaNeuroEsConfig::specs() {
@@ -91,6 +93,20 @@ bool CmaNeuroEs::doTell(std::span<const double> fitness) {
   for (std::size_t k = 0; k < fitness.size(); ++k) cost[k] = -fitness[k];
   ipop_->tell(cost, rng());
   return true;
+}
+
+void CmaNeuroEs::doSaveState(annevo::StateWriter& out) const {
+  ipop_->save(out);
+  out.u64(lambda0_);
+}
+
+void CmaNeuroEs::doLoadState(annevo::StateReader& in) {
+  const std::size_t at = in.position();
+  ipop_->load(in);
+  if (!handedOut().empty() && handedOut().size() != ipop_->lambda())
+    in.failAt(at, "a strategy of lambda " + std::to_string(handedOut().size()) + " (the batch handed out)",
+              std::to_string(ipop_->lambda()));
+  lambda0_ = state::readIndex(in, std::numeric_limits<std::size_t>::max(), "lambda of the first run");
 }
 
 AlgorithmInfo cmaNeuroEsInfo() {

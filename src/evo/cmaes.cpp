@@ -11,6 +11,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "evo/state_util.h"
+
 namespace evo {
 
 std::string_view toString(CmaEsStop stop) {
@@ -320,6 +322,179 @@ void IpopCmaEs::tell(std::span<const double> costs, annevo::Rng& rng) {
   const auto next = static_cast<std::size_t>(std::ceil(static_cast<double>(run_.lambda()) * settings_.increase));
   run_ = start(next, rng);
   ++restarts_;
+}
+
+}  // namespace evo
+
+// --- saved state ----------------------------------------------------------------
+
+namespace evo {
+
+namespace {
+
+using Vector = Eigen::VectorXd;
+using Matrix = Eigen::MatrixXd;
+
+void writeVector(annevo::StateWriter& out, const Vector& v) {
+  out.count(static_cast<std::size_t>(v.size()));
+  for (Eigen::Index i = 0; i < v.size(); ++i) out.f64(v(i));
+}
+
+// A vector of `n` values.
+Vector readVector(annevo::StateReader& in, std::size_t n, const char* what) {
+  const std::size_t at = in.position();
+  const std::size_t size = state::countOf(in, 8);
+  if (size != n) in.failAt(at, std::to_string(n) + " values of " + what, std::to_string(size));
+  Vector v(static_cast<Eigen::Index>(n));
+  for (Eigen::Index i = 0; i < v.size(); ++i) v(i) = in.f64();
+  return v;
+}
+
+void writeMatrix(annevo::StateWriter& out, const Matrix& m) {
+  out.count(static_cast<std::size_t>(m.rows()));
+  out.count(static_cast<std::size_t>(m.cols()));
+  for (Eigen::Index c = 0; c < m.cols(); ++c)
+    for (Eigen::Index r = 0; r < m.rows(); ++r) out.f64(m(r, c));
+}
+
+// A rows x cols matrix (or, with `orEmpty`, 0 x 0: the samples of a
+// strategy never asked).
+Matrix readMatrix(annevo::StateReader& in, std::size_t rows, std::size_t cols, const char* what, bool orEmpty = false) {
+  const std::size_t at = in.position();
+  const std::size_t r = in.count(rows), c = in.count(cols);
+  if ((r != rows || c != cols) && !(orEmpty && r == 0 && c == 0))
+    in.failAt(at, std::string("a ") + std::to_string(rows) + " x " + std::to_string(cols) + " matrix " + what,
+              std::to_string(r) + " x " + std::to_string(c));
+  if (r != 0 && c > in.remaining() / 8 / r)
+    in.failAt(at, std::string("the values of matrix ") + what, "fewer bytes than it needs");
+  Matrix m(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c));
+  for (Eigen::Index j = 0; j < m.cols(); ++j)
+    for (Eigen::Index i = 0; i < m.rows(); ++i) m(i, j) = in.f64();
+  return m;
+}
+
+void writeDeque(annevo::StateWriter& out, const std::deque<double>& d) {
+  out.count(d.size());
+  for (const double v : d) out.f64(v);
+}
+
+std::deque<double> readDeque(annevo::StateReader& in) {
+  const std::vector<double> v = state::readF64s(in);
+  return {v.begin(), v.end()};
+}
+
+}  // namespace
+
+void CmaEs::save(annevo::StateWriter& out) const {
+  const State& s = *s_;
+  out.tag("cma-es");
+  out.count(s.n);
+  out.count(s.lambda);
+  out.count(s.mu);
+  writeVector(out, s.weights);
+  for (const double v : {s.muEff, s.cSigma, s.dSigma, s.cC, s.c1, s.cMu, s.chiN}) out.f64(v);
+  out.count(s.settings.lambda);
+  out.f64(s.settings.tolFun);
+  out.f64(s.settings.tolX);
+  out.f64(s.settings.maxCondition);
+  out.f64(s.settings.minSigma);
+  out.count(s.settings.stallGenerations);
+  writeVector(out, s.mean);
+  out.f64(s.sigma);
+  out.f64(s.sigma0);
+  writeVector(out, s.pSigma);
+  writeVector(out, s.pC);
+  writeMatrix(out, s.C);
+  writeMatrix(out, s.B);
+  writeVector(out, s.D);
+  writeMatrix(out, s.invSqrtC);
+  out.u64(s.evaluations);
+  out.u64(s.eigenAt);
+  out.u64(s.generation);
+  writeMatrix(out, s.y);
+  state::writeF64s(out, s.x);
+  out.boolean(s.asked);
+  state::writeF64s(out, s.bestLog);
+  state::writeF64s(out, s.medianLog);
+  writeDeque(out, s.bestHistory);
+  out.count(s.equalHistory.size());
+  for (const bool e : s.equalHistory) out.boolean(e);
+  out.u64(static_cast<std::uint64_t>(s.stop));
+  out.u64(s.bestAt);
+  out.f64(s.bestCost);
+  state::writeF64s(out, s.best);
+}
+
+void CmaEs::load(annevo::StateReader& in) {
+  State s;
+  in.tag("cma-es");
+  std::size_t at = in.position();
+  s.n = in.count(in.remaining() / 8);
+  s.lambda = in.count(in.remaining() / 8);
+  s.mu = in.count(s.lambda);
+  if (s.n == 0 || s.lambda < 2 || s.mu != s.lambda / 2)
+    in.failAt(at, "a dimension of at least 1, lambda of at least 2 and mu = lambda / 2",
+              std::to_string(s.n) + ", " + std::to_string(s.lambda) + " and " + std::to_string(s.mu));
+  s.weights = readVector(in, s.mu, "weights");
+  for (double* v : {&s.muEff, &s.cSigma, &s.dSigma, &s.cC, &s.c1, &s.cMu, &s.chiN}) *v = in.f64();
+  s.settings.lambda = in.count(std::numeric_limits<std::size_t>::max());
+  s.settings.tolFun = in.f64();
+  s.settings.tolX = in.f64();
+  s.settings.maxCondition = in.f64();
+  s.settings.minSigma = in.f64();
+  s.settings.stallGenerations = in.count(std::numeric_limits<std::size_t>::max());
+  s.mean = readVector(in, s.n, "the mean");
+  s.sigma = in.f64();
+  s.sigma0 = in.f64();
+  s.pSigma = readVector(in, s.n, "the conjugate evolution path");
+  s.pC = readVector(in, s.n, "the evolution path");
+  s.C = readMatrix(in, s.n, s.n, "C");
+  s.B = readMatrix(in, s.n, s.n, "B");
+  s.D = readVector(in, s.n, "D");
+  s.invSqrtC = readMatrix(in, s.n, s.n, "C^-1/2");
+  s.evaluations = in.u64();
+  s.eigenAt = in.u64();
+  s.generation = in.u64();
+  s.y = readMatrix(in, s.n, s.lambda, "y", true);
+  s.x = state::readF64s(in);
+  at = in.position();
+  s.asked = in.boolean();
+  if (s.x.size() != static_cast<std::size_t>(s.y.size()) || (s.asked && s.y.size() == 0))
+    in.failAt(at, "samples x and y of the same size (and some if asked)",
+              std::to_string(s.x.size()) + " and " + std::to_string(s.y.size()));
+  s.bestLog = state::readF64s(in);
+  s.medianLog = state::readF64s(in);
+  s.bestHistory = readDeque(in);
+  const std::size_t equal = state::countOf(in, 1);
+  for (std::size_t k = 0; k < equal; ++k) s.equalHistory.push_back(in.boolean());
+  s.stop = static_cast<CmaEsStop>(
+      state::readIndex(in, static_cast<std::size_t>(CmaEsStop::NoProgress) + 1, "a stop criterion"));
+  s.bestAt = in.u64();
+  s.bestCost = in.f64();
+  at = in.position();
+  s.best = state::readF64s(in);
+  if (!s.best.empty() && s.best.size() != s.n)
+    in.failAt(at, "a best candidate of " + std::to_string(s.n) + " values", std::to_string(s.best.size()));
+  *s_ = std::move(s);
+}
+
+void IpopCmaEs::save(annevo::StateWriter& out) const {
+  run_.save(out);
+  out.u64(restarts_);
+  out.u64(static_cast<std::uint64_t>(lastStop_));
+}
+
+void IpopCmaEs::load(annevo::StateReader& in) {
+  const std::size_t at = in.position();
+  CmaEs run = run_;
+  run.load(in);
+  if (run.dimension() != center_.size())
+    in.failAt(at, "a strategy of dimension " + std::to_string(center_.size()), std::to_string(run.dimension()));
+  const std::size_t restarts = state::readIndex(in, settings_.restarts + 1, "the restarts done");
+  lastStop_ = static_cast<CmaEsStop>(
+      state::readIndex(in, static_cast<std::size_t>(CmaEsStop::NoProgress) + 1, "a stop criterion"));
+  restarts_ = restarts;
+  run_ = std::move(run);
 }
 
 }  // namespace evo

@@ -10,6 +10,8 @@
 #include <numbers>
 #include <numeric>
 
+#include "evo/state_util.h"
+
 namespace evo {
 
 std::vector<ParamSpec> CosyneConfig::specs() {
@@ -202,6 +204,47 @@ void Cosyne::recombine() {
   std::vector<bool> evaluated(fresh_.size());
   for (std::size_t k = 0; k < fresh_.size(); ++k) evaluated[k] = !fresh_[k];
   for (std::vector<double>& sub : weights_) permuteMarked(sub, evaluated, config_.permuteProbability, rng());
+}
+
+void Cosyne::doSaveState(annevo::StateWriter& out) const {
+  out.count(fresh_.size());
+  for (const bool f : fresh_) out.boolean(f);
+  out.count(weights_.size());
+  for (const std::vector<double>& sub : weights_) state::writeF64s(out, sub);
+  state::writeOptional(out, phaseBest_);
+  state::writeOptional(out, overallBest_);
+  state::writeF64s(out, overallBestNet_);
+  out.count(history_.size());
+  for (const double h : history_) out.f64(h);
+  out.u64(bursts_);
+}
+
+void Cosyne::doLoadState(annevo::StateReader& in) {
+  std::size_t at = in.position();
+  std::vector<bool> fresh(state::countOf(in, 1));
+  if (fresh.empty() || (!handedOut().empty() && fresh.size() != handedOut().size()))
+    in.failAt(at, "one entry per network of the batch", std::to_string(fresh.size()));
+  for (std::size_t k = 0; k < fresh.size(); ++k) fresh[k] = in.boolean();
+  at = in.position();
+  const std::size_t n = in.count(n_);
+  if (n != n_) in.failAt(at, std::to_string(n_) + " subpopulations", std::to_string(n));
+  std::vector<std::vector<double>> weights;
+  for (std::size_t i = 0; i < n; ++i) weights.push_back(state::readF64s(in, fresh.size(), "a subpopulation"));
+  const std::optional<double> phaseBest = state::readOptional(in);
+  const std::optional<double> overallBest = state::readOptional(in);
+  at = in.position();
+  std::vector<double> overallBestNet = state::readF64s(in);
+  if (overallBestNet.size() != (overallBest ? n_ : 0))
+    in.failAt(at, "the weights of the best network", std::to_string(overallBestNet.size()) + " values");
+  const std::vector<double> history = state::readF64s(in);
+  const std::uint64_t bursts = in.u64();
+  fresh_ = std::move(fresh);
+  weights_ = std::move(weights);
+  phaseBest_ = phaseBest;
+  overallBest_ = overallBest;
+  overallBestNet_ = std::move(overallBestNet);
+  history_.assign(history.begin(), history.end());
+  bursts_ = static_cast<std::size_t>(bursts);
 }
 
 AlgorithmInfo cosyneInfo() {

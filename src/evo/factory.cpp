@@ -14,6 +14,11 @@ AlgorithmSetup AlgorithmSetup::fromText(const std::string& algorithm, const Para
 
 std::unique_ptr<AbstractEvolutionAlgorithm> AlgorithmSetup::make(std::uint64_t seed) const {
   std::unique_ptr<AbstractEvolutionAlgorithm> algorithm = maker_(seed);
+  // The parameters a saved state is checked against (every value, defaults
+  // filled in, in name order).
+  std::string text;
+  for (const auto& [name, value] : params_.values()) text += name + "=" + value + "\n";
+  algorithm->setParameterText(std::move(text));
   algorithm->init();
   return algorithm;
 }

@@ -11,6 +11,8 @@
 #include <type_traits>
 #include <utility>
 
+#include "evo/state_util.h"
+
 namespace evo {
 
 // ---------------------------------------------------------------------------
@@ -308,6 +310,42 @@ bool AbstractGnarl::doReceive(const ann::RTNN& net, double senderFitness, std::u
   return true;
 }
 
+namespace {
+
+void writeMember(annevo::StateWriter& out, const AbstractGnarl::Member& m) {
+  ann::writeRtnn(out, m.net);
+  state::writeOptional(out, m.fitness);
+}
+
+AbstractGnarl::Member readMember(annevo::StateReader& in, const Problem& problem) {
+  AbstractGnarl::Member m{state::readNet(in, problem), std::nullopt};
+  m.fitness = state::readOptional(in);
+  return m;
+}
+
+}  // namespace
+
+void AbstractGnarl::saveMembers(annevo::StateWriter& out) const {
+  out.count(pop_.size());
+  for (const Member& m : pop_) writeMember(out, m);
+  out.count(inbox_.size());
+  for (const Member& m : inbox_) writeMember(out, m);
+}
+
+void AbstractGnarl::loadMembers(annevo::StateReader& in) {
+  std::deque<Member> pop;
+  const std::size_t size = state::countOf(in, 16);
+  for (std::size_t k = 0; k < size; ++k) pop.push_back(readMember(in, problem()));
+  std::vector<Member> inbox;
+  const std::size_t at = in.position();
+  const std::size_t waiting = in.count(common().populationSize);
+  for (std::size_t k = 0; k < waiting; ++k) inbox.push_back(readMember(in, problem()));
+  for (const Member& m : inbox)
+    if (!m.fitness) in.failAt(at, "received networks with their sender's fitness", "one without");
+  pop_ = std::move(pop);
+  inbox_ = std::move(inbox);
+}
+
 // ---------------------------------------------------------------------------
 // GnarlClassic: generational selection (thesis 4.2.2; paper section IV)
 // ---------------------------------------------------------------------------
@@ -364,6 +402,25 @@ bool GnarlClassic::doTell(std::span<const double> fitness) {
   }
   pop_ = std::move(next);
   return true;
+}
+
+void GnarlClassic::doSaveState(annevo::StateWriter& out) const {
+  saveMembers(out);
+  state::writeIndices(out, pending_);
+}
+
+void GnarlClassic::doLoadState(annevo::StateReader& in) {
+  loadMembers(in);
+  const std::size_t at = in.position();
+  pending_ = state::readIndices(in, pop_.size(), "a population index");
+  // The batch handed out is exactly the members without a fitness.
+  const auto unrated =
+      static_cast<std::size_t>(std::count_if(pop_.begin(), pop_.end(), [](const Member& m) { return !m.fitness; }));
+  if (pending_.size() != handedOut().size() || (!handedOut().empty() && unrated != pending_.size()))
+    in.failAt(at, "the " + std::to_string(handedOut().size()) + " members of the batch handed out",
+              std::to_string(pending_.size()) + " indices for " + std::to_string(unrated) + " members without fitness");
+  for (const std::size_t k : pending_)
+    if (pop_[k].fitness) in.failAt(at, "members of the batch without fitness", "member " + std::to_string(k));
 }
 
 // ---------------------------------------------------------------------------
@@ -424,6 +481,19 @@ bool GnarlIsland::doTell(std::span<const double> fitness) {
   if (++sinceGeneration_ < common().populationSize) return false;
   sinceGeneration_ = 0;
   return true;
+}
+
+void GnarlIsland::doSaveState(annevo::StateWriter& out) const {
+  saveMembers(out);
+  out.u64(sinceGeneration_);
+}
+
+void GnarlIsland::doLoadState(annevo::StateReader& in) {
+  loadMembers(in);
+  if (pop_.empty() || handedOut().size() > 1)
+    in.fail("a population and at most one network handed out",
+            std::to_string(pop_.size()) + " members and " + std::to_string(handedOut().size()) + " handed out");
+  sinceGeneration_ = state::readIndex(in, common().populationSize, "the evaluations into the generation");
 }
 
 // ---------------------------------------------------------------------------

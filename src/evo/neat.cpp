@@ -125,6 +125,10 @@ NeatGenome Neat::initialGenome(annevo::Rng& rng) {
   return minimalNeatGenome(problem(), config_.initialWeightRange, rng);
 }
 
+void Neat::writeGenome(annevo::StateWriter& out, const NeatGenome& genome) const { writeNeatGenome(out, genome); }
+
+NeatGenome Neat::readGenome(annevo::StateReader& in) const { return readNeatGenome(in, problem()); }
+
 ann::RTNN Neat::decode(const NeatGenome& genome) const {
   return decodeNeatGenome(genome, problem(), common(), config_.weightScale);
 }

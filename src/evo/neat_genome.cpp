@@ -6,6 +6,8 @@
 #include <set>
 #include <unordered_set>
 
+#include "evo/state_util.h"
+
 namespace evo {
 
 namespace {
@@ -323,6 +325,98 @@ ann::RTNN decodeNeatGenome(const NeatGenome& genome, const Problem& problem, con
                            double weightScale) {
   std::vector<LinkGene> links(genome.genes.begin(), genome.genes.end());
   return decodeLinks(problem, common, genome.hiddenIds(), links, weightScale);
+}
+
+}  // namespace evo
+
+// --- saved state -------------------------------------------------------------------
+
+namespace evo {
+
+void InnovationRecord::save(annevo::StateWriter& out) const {
+  out.i64(nextNode_);
+  out.i64(nextInnovation_);
+  out.count(links_.size());
+  for (const auto& [key, innovation] : links_) {
+    out.i64(key.first);
+    out.i64(key.second);
+    out.i64(innovation);
+  }
+  out.count(splits_.size());
+  for (const auto& [innovation, s] : splits_) {
+    out.i64(innovation);
+    out.i64(s.node);
+    out.i64(s.inInnovation);
+    out.i64(s.outInnovation);
+  }
+}
+
+void InnovationRecord::load(annevo::StateReader& in) {
+  InnovationRecord r;
+  r.nextNode_ = state::readInt(in, "the next node id");
+  r.nextInnovation_ = in.i64();
+  const std::size_t links = state::countOf(in, 24);
+  for (std::size_t k = 0; k < links; ++k) {
+    const int from = state::readInt(in, "a link source");
+    const int to = state::readInt(in, "a link target");
+    r.links_[{from, to}] = in.i64();
+  }
+  const std::size_t splits = state::countOf(in, 32);
+  for (std::size_t k = 0; k < splits; ++k) {
+    const std::int64_t innovation = in.i64();
+    Split s;
+    s.node = state::readInt(in, "a split's node id");
+    s.inInnovation = in.i64();
+    s.outInnovation = in.i64();
+    r.splits_[innovation] = s;
+  }
+  *this = std::move(r);
+}
+
+void writeLinkGene(annevo::StateWriter& out, const LinkGene& gene) {
+  out.i64(gene.from);
+  out.i64(gene.to);
+  out.f64(gene.weight);
+  out.boolean(gene.enabled);
+}
+
+LinkGene readLinkGene(annevo::StateReader& in) {
+  LinkGene g;
+  g.from = state::readInt(in, "a gene's source id");
+  g.to = state::readInt(in, "a gene's target id");
+  g.weight = in.f64();
+  g.enabled = in.boolean();
+  return g;
+}
+
+void writeNeatGenome(annevo::StateWriter& out, const NeatGenome& genome) {
+  out.count(genome.nodes.size());
+  for (const NodeGene& n : genome.nodes) {
+    out.i64(n.id);
+    out.u64(static_cast<std::uint64_t>(n.type));
+  }
+  out.count(genome.genes.size());
+  for (const ConnectionGene& c : genome.genes) {
+    writeLinkGene(out, c);
+    out.i64(c.innovation);
+  }
+}
+
+NeatGenome readNeatGenome(annevo::StateReader& in, const Problem& problem) {
+  const std::size_t at = in.position();
+  NeatGenome g;
+  g.nodes.resize(state::countOf(in, 16));
+  for (NodeGene& n : g.nodes) {
+    n.id = state::readInt(in, "a node id");
+    n.type = static_cast<ann::NeuronType>(state::readInt(in, "a node type", 0, 2));
+  }
+  g.genes.resize(state::countOf(in, 33));
+  for (ConnectionGene& c : g.genes) {
+    static_cast<LinkGene&>(c) = readLinkGene(in);
+    c.innovation = in.i64();
+  }
+  if (const std::string why = checkNeatGenome(g, problem); !why.empty()) in.failAt(at, "a NEAT genome", why);
+  return g;
 }
 
 }  // namespace evo

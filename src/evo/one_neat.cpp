@@ -345,6 +345,35 @@ OneNeat::OneNeat(Problem problem, CommonConfig common, OneNeatConfig config, std
 
 OneNeatGenome OneNeat::initialGenome(annevo::Rng& rng) { return minimalOneNeatGenome(problem(), config_, rng); }
 
+void OneNeat::writeGenome(annevo::StateWriter& out, const OneNeatGenome& genome) const {
+  out.count(genome.chromosomes.size());
+  for (const Chromosome& c : genome.chromosomes) {
+    out.f64(c.modifiers.weightRate);
+    out.f64(c.modifiers.sigma);
+    out.count(c.genes.size());
+    for (const LinkGene& g : c.genes) writeLinkGene(out, g);
+  }
+  out.count(genome.hidden.size());
+  for (const int id : genome.hidden) out.i64(id);
+}
+
+OneNeatGenome OneNeat::readGenome(annevo::StateReader& in) const {
+  const std::size_t at = in.position();
+  OneNeatGenome genome;
+  genome.chromosomes.resize(state::countOf(in, 24));
+  for (Chromosome& c : genome.chromosomes) {
+    c.modifiers.weightRate = in.f64();
+    c.modifiers.sigma = in.f64();
+    c.genes.resize(state::countOf(in, 25));
+    for (LinkGene& g : c.genes) g = readLinkGene(in);
+  }
+  genome.hidden.resize(state::countOf(in, 8));
+  for (int& id : genome.hidden) id = state::readInt(in, "a hidden neuron id");
+  if (const std::string why = checkOneNeatGenome(genome, problem(), config_.chromosomeCount); !why.empty())
+    in.failAt(at, "a ONE-NEAT genome", why);
+  return genome;
+}
+
 ann::RTNN OneNeat::decode(const OneNeatGenome& genome) const {
   return decodeOneNeatGenome(genome, problem(), common(), config_.weightScale);
 }

@@ -3,6 +3,8 @@
 
 #include <memory>
 
+#include "evo/state_util.h"
+
 namespace evo {
 
 namespace {
@@ -95,6 +97,16 @@ bool RandomSearch::seedWith(const ann::RTNN& net) {
 bool RandomSearch::doTell(std::span<const double> /*fitness*/) {
   // No selection: the next batch is drawn afresh. Every batch is a generation.
   return true;
+}
+
+void RandomSearch::doSaveState(annevo::StateWriter& out) const {
+  out.boolean(seed_.has_value());
+  if (seed_) ann::writeRtnn(out, *seed_);
+}
+
+void RandomSearch::doLoadState(annevo::StateReader& in) {
+  seed_.reset();
+  if (in.boolean()) seed_ = state::readNet(in, problem());
 }
 
 AlgorithmInfo randomSearchInfo() {
