@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <memory>
 #include <set>
@@ -17,6 +18,7 @@
 #include "ann/rtnn_state.h"
 #include "annevo/error.h"
 #include "annevo/state_io.h"
+#include "evo/cmaes.h"
 #include "evo/factory.h"
 
 namespace {
@@ -308,6 +310,67 @@ TEST(AlgorithmStateAcrossAlgorithms, OtherParametersOfTheSameAlgorithmAreNamed) 
         std::string(e.what()).find("expected the state of a run with parameter Alpha=2, found a state with Alpha=1"),
         std::string::npos)
         << e.what();
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// A CMA-ES saved between generations or between ask() and tell(), loaded
+// into a strategy of another dimension, proposes bit-identical candidates
+// from then on (C, B, D, C^-1/2, the paths and the samples all restored).
+double sphere(std::span<const double> x) {
+  double s = 0.0;
+  for (const double v : x) s += (v - 0.3) * (v - 0.3);
+  return s;
+}
+
+// One generation; the candidates' bits go to `bits`.
+void cmaGeneration(evo::CmaEs& es, annevo::Rng& rng, std::vector<std::uint64_t>& bits) {
+  es.ask(rng);
+  std::vector<double> costs(es.lambda());
+  for (std::size_t k = 0; k < es.lambda(); ++k) {
+    for (const double v : es.candidate(k)) bits.push_back(std::bit_cast<std::uint64_t>(v));
+    costs[k] = sphere(es.candidate(k));
+  }
+  es.tell(costs);
+}
+
+evo::CmaEs reloaded(const evo::CmaEs& a) {
+  annevo::StateWriter w;
+  a.save(w);
+  evo::CmaEs b(std::vector<double>(1, 0.0), 1.0);
+  annevo::StateReader in(w.bytes(), "cma.state");
+  b.load(in);
+  in.expectEnd();
+  return b;
+}
+
+TEST(CmaEsState, ALoadedStrategyProposesBitIdenticalCandidates) {
+  for (const bool midGeneration : {false, true}) {
+    annevo::Rng rng(5);
+    evo::CmaEs a(std::vector<double>(4, 1.0), 0.7);
+    std::vector<std::uint64_t> ignored;
+    for (int g = 0; g < 12; ++g) cmaGeneration(a, rng, ignored);  // past several eigendecompositions
+    if (midGeneration) a.ask(rng);
+    evo::CmaEs b = reloaded(a);
+    EXPECT_EQ(b.dimension(), 4u);
+    annevo::Rng rngB = rng;
+    if (midGeneration) {
+      std::vector<double> costs(a.lambda());
+      for (std::size_t k = 0; k < a.lambda(); ++k) costs[k] = sphere(a.candidate(k));
+      a.tell(costs);
+      b.tell(costs);
+    }
+    std::vector<std::uint64_t> bitsA, bitsB;
+    for (int g = 0; g < 20; ++g) {
+      cmaGeneration(a, rng, bitsA);
+      cmaGeneration(b, rngB, bitsB);
+    }
+    EXPECT_TRUE(bitsA == bitsB) << (midGeneration ? "saved between ask and tell" : "saved between generations");
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(a.sigma()), std::bit_cast<std::uint64_t>(b.sigma()));
+    EXPECT_EQ(a.generation(), midGeneration ? 33u : 32u);
   }
 }
 
