@@ -51,7 +51,8 @@ std::string readFile(const fs::path& path) {
 enum class PageKind {
   Table,     // the `annevo experiment --markdown` table of the file
   Script,    // the table lines printed by a script in docs/results from the file
-  Summaries  // a hand-made table: every row's solved count and mean, as "1,234"
+  Summaries  // a hand-made table: every row's runs, solved, min, max, mean,
+             // median, sd and generations (summaryCells)
 };
 
 struct Published {
@@ -82,6 +83,7 @@ const std::vector<Published>& published() {
       {"dpnv_neat", "efficiency", PageKind::Script, "efficiency.py"},
       {"eant_exploitation", "efficiency", PageKind::Script, "efficiency.py"},
       {"neat_paper", "neat", PageKind::Summaries, ""},
+      {"neat_paper_variants", "neat", PageKind::Summaries, ""},
   };
   return list;
 }
@@ -141,6 +143,43 @@ std::string withThousands(long long v) {
     out += digits[i];
   }
   return out;
+}
+
+// The cells a hand-made table (PageKind::Summaries) gives for a row of a
+// result file, over its solved runs: "| runs | solved | min | max | mean |
+// median | sd | mean generations |" ("-" for each figure when none solved),
+// then "| generalization mean (min-max) |" for a task that measures it. The
+// sd is the population standard deviation of the evaluations; figures are
+// rounded to whole numbers.
+std::string summaryCells(const json& row) {
+  const json& s = row.at("summary");
+  std::string cells = "| " + withThousands(s.at("runs").get<long long>()) + " | " +
+                      withThousands(s.at("solved").get<long long>()) + " |";
+  std::vector<double> evaluations, generations, generalization;
+  for (const json& run : row.at("runs")) {
+    if (!run.at("solved").get<bool>()) continue;
+    evaluations.push_back(run.at("evaluations").get<double>());
+    generations.push_back(run.at("generations").get<double>());
+    if (!run.at("generalization").is_null()) generalization.push_back(run.at("generalization").get<double>());
+  }
+  if (evaluations.empty()) return cells + " - | - | - | - | - | - |";
+  const auto meanOf = [](const std::vector<double>& v) {
+    double sum = 0;
+    for (double x : v) sum += x;
+    return sum / v.size();
+  };
+  const double mean = meanOf(evaluations);
+  double squares = 0;
+  for (double x : evaluations) squares += (x - mean) * (x - mean);
+  const auto whole = [](double v) { return " " + withThousands(std::llround(v)) + " |"; };
+  cells += whole(s.at("min").get<double>()) + whole(s.at("max").get<double>()) + whole(s.at("mean").get<double>()) +
+           whole(s.at("median").get<double>()) + whole(std::sqrt(squares / evaluations.size())) +
+           whole(meanOf(generations));
+  if (!generalization.empty())
+    cells += " " + withThousands(std::llround(meanOf(generalization))) + " (" +
+             withThousands(std::llround(*std::min_element(generalization.begin(), generalization.end()))) + "-" +
+             withThousands(std::llround(*std::max_element(generalization.begin(), generalization.end()))) + ") |";
+  return cells;
 }
 
 class Results : public testing::TestWithParam<Published> {};
@@ -204,14 +243,11 @@ TEST_P(Results, PageShowsTheRecordedRuns) {
                                                << out;
   } else {
     for (const json& row : data.at("rows")) {
-      const json& s = row.at("summary");
-      const std::string solved = " " + std::to_string(s.at("solved").get<int>()) + " |";
-      const std::string mean = withThousands(std::llround(s.at("mean").get<double>()));
-      const bool shown = std::any_of(page.begin(), page.end(), [&](const std::string& line) {
-        return line.find(solved) != std::string::npos && line.find(" " + mean) != std::string::npos;
-      });
-      EXPECT_TRUE(shown) << pub.page << ".md has no table line with solved " << s.at("solved") << " and mean " << mean
-                         << " (data/" << pub.data << ".json, row " << row.at("columns").dump() << ")";
+      const std::string cells = summaryCells(row);
+      const bool shown = std::any_of(page.begin(), page.end(),
+                                     [&](const std::string& line) { return line.find(cells) != std::string::npos; });
+      EXPECT_TRUE(shown) << pub.page << ".md has no table line with the cells\n"
+                         << cells << "\n(data/" << pub.data << ".json, row " << row.at("columns").dump() << ")";
     }
   }
 }
@@ -625,6 +661,45 @@ TEST(ResultFiles, GnarlProseRatiosAreTheStoredRuns) {
           "our minima are " + rangeText(rangeOver(a23, minimum, any)),
           "(about " + roundedTo(flat.first, 1000) + "-" + roundedTo(flat.second, 1000) + " from population 150 on)",
           "rising to " + fixed(rangeOver(a23, solvedCount, from(120)).first, 0) + "-30/30 from population 120 on",
+      });
+}
+
+// The figures docs/results/neat.md's prose gives (ratios to the NEAT paper,
+// failures, generalization) are what the stored runs give.
+TEST(ResultFiles, NeatProseFiguresAreTheStoredRuns) {
+  const json paper = loadData("neat_paper").at("rows"), variants = loadData("neat_paper_variants").at("rows");
+  ASSERT_EQ(paper.size(), 3u);
+  ASSERT_EQ(variants.size(), 3u);
+  const auto ratio = [](const json& row) {
+    const double v = ratioOf(row, "mean");
+    return fixed(v, v < 1 ? 2 : 1) + "x";
+  };
+  const auto failed = [](const json& row) {
+    return row.at("summary").at("runs").get<long long>() - row.at("summary").at("solved").get<long long>();
+  };
+  const long long fewest = std::min(failed(paper[0]), failed(variants[0])),
+                  most = std::max(failed(paper[0]), failed(variants[0]));
+  // The best Gruau fitness of the latched runs (none solved).
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const json& run : variants[2].at("runs")) {
+    EXPECT_FALSE(run.at("solved").get<bool>()) << "a latched Gruau run solved";
+    lo = std::min(lo, run.at("best_fitness").get<double>());
+    hi = std::max(hi, run.at("best_fitness").get<double>());
+  }
+  const json& gruau = paper[2].at("summary");
+  expectProseSays(
+      "neat",
+      {
+          "Ours needs about " + ratio(variants[0]) + " (feed-forward) to " + ratio(paper[0]) + " (recurrent allowed)",
+          "fails " + std::to_string(fewest) + "-" + std::to_string(most) + " runs in 100",
+          "Ours needs " + ratio(paper[1]) + " the paper's evaluations with the immediate input timing (" +
+              ratio(variants[1]) + " with the latched one)",
+          "**" + std::to_string(gruau.at("solved").get<int>()) + " of " + std::to_string(gruau.at("runs").get<int>()) +
+              " runs solve**, at a mean of " + withThousands(std::llround(gruau.at("mean").get<double>())) +
+              " evaluations, " + ratio(paper[2]) + " the paper's 33,184",
+          "(mean " + withThousands(std::llround(gruau.at("generalization").at("mean").get<double>())) +
+              " of 625 starts against 286)",
+          "best Gruau fitness " + fixed(lo, 3) + "-" + fixed(hi, 3),
       });
 }
 
