@@ -5,10 +5,12 @@
 #    (200 simulated seconds each, made by the page's own simulation_runs.sh
 #    and summarised by simulation_summary.py) must print exactly the rows on
 #    the page;
-#  - its swarm table is what the stored runs (data/simulation_swarm.csv,
-#    written by simulation_swarm.sh with STORE) print, and a short re-run of
-#    the swarm's seed 1 (200 simulated seconds) begins with exactly the
-#    stored runs' first evaluations of every robot.
+#  - its seed-1 tables and its swarm table are what the stored runs
+#    (data/simulation.csv by simulation_summary.py --store, and
+#    data/simulation_swarm.csv by simulation_swarm.sh with STORE) print, and a
+#    short re-run of seed 1 of every algorithm, of GNARL with the online
+#    settings (100 simulated seconds) and of the swarm (200 s) begins with
+#    exactly the stored runs' first evaluations.
 #   tests/results/simulation_prefix.sh BUILD_DIR
 set -eu
 BUILD=$1
@@ -37,11 +39,22 @@ python3 "$RESULTS/simulation_summary.py" "$OUT/random" | grep -F '*random networ
 on_page "$OUT/now.txt" "the random-search prefix (seeds 1-5, 200 s)"
 echo "simulation_prefix: the 3 random-network rows of docs/results/simulation.md regenerate (15 runs, 200 s each)"
 
+python3 "$RESULTS/simulation_summary.py" --from "$RESULTS/data/simulation.csv" > "$OUT/seed1.txt"
+on_page "$OUT/seed1.txt" "simulation_summary.py --from data/simulation.csv"
 python3 "$RESULTS/simulation_summary.py" --swarm --from "$RESULTS/data/simulation_swarm.csv" > "$OUT/swarm.txt"
 on_page "$OUT/swarm.txt" "simulation_summary.py --swarm --from data/simulation_swarm.csv"
 grep -F 'All robots:' "$OUT/swarm.txt" > "$OUT/all.txt"
 grep -Fxq -f "$OUT/all.txt" "$PAGE" || fail "docs/results/simulation.md lacks: $(cat "$OUT/all.txt")"
-echo "simulation_prefix: the swarm table of docs/results/simulation.md is the stored runs'"
+echo "simulation_prefix: the seed-1 and swarm tables of docs/results/simulation.md are the stored runs'"
+
+ALGS="gnarl-classic gnarl-island eant neat one-neat" SEEDS=1 "$RESULTS/simulation_runs.sh" "$BUILD" "$OUT/evolved" 100
+ALGS="gnarl-classic gnarl-island" SEEDS=1 \
+  GNARL_PARAMS='<Param name="MinHidden" value="0"/><Param name="MaxHidden" value="2"/><Param name="MinLinks" value="16"/><Param name="MaxLinks" value="24"/>' \
+  "$RESULTS/simulation_runs.sh" "$BUILD" "$OUT/online" 100
+# random-search's seed 1 is the prefix run above (200 s).
+cp -r "$OUT/random/food_gathering" "$OUT/random/wall_following" "$OUT/random/obstacle_avoidance" "$OUT/evolved/"
+python3 "$RESULTS/simulation_summary.py" "$OUT/evolved" --online "$OUT/online" \
+  --check-prefix "$RESULTS/data/simulation.csv"
 
 SEEDS=1 "$RESULTS/simulation_swarm.sh" "$BUILD" "$OUT/swarm" 200 > /dev/null
 python3 "$RESULTS/simulation_summary.py" --swarm "$OUT/swarm" --check-prefix "$RESULTS/data/simulation_swarm.csv"
