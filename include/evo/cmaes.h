@@ -88,6 +88,8 @@ class CmaEs {
   // NaN costs rank last.
   void tell(std::span<const double> costs);
 
+  // Between ask() and tell().
+  bool asked() const;
   CmaEsStop stop() const;
   std::vector<double> mean() const;
   double sigma() const;

@@ -226,8 +226,16 @@ void AbstractEvolutionAlgorithm::loadState(annevo::StateReader& in) {
   std::vector<double> onlineFitness = state::readF64s(in);
   const std::size_t onlineNext = state::readIndex(in, pending.size() + 1, "the position in the online batch");
   const bool onlineOutstanding = in.boolean();
-  if (onlineFitness.size() > onlineNext)
-    in.failAt(at, "at most " + std::to_string(onlineNext) + " online fitnesses", std::to_string(onlineFitness.size()));
+  // nextRtnn() leaves a network outstanding, the fitnesses of those before it
+  // in the batch reported; otherwise no online batch is under way.
+  const bool onlineConsistent = onlineOutstanding
+                                    ? awaitingTell && onlineNext >= 1 && onlineFitness.size() == onlineNext - 1
+                                    : onlineNext == 0 && onlineFitness.empty();
+  if (!onlineConsistent ||
+      std::any_of(onlineFitness.begin(), onlineFitness.end(), [](double f) { return std::isnan(f); }))
+    in.failAt(at, "an online batch position consistent with the batch handed out",
+              std::to_string(onlineFitness.size()) + " fitnesses, position " + std::to_string(onlineNext) + " of " +
+                  std::to_string(pending.size()) + (onlineOutstanding ? ", a network outstanding" : ""));
 
   // The algorithm's own fields, read with the base's in place (so that
   // doLoadState can check them against handedOut()).

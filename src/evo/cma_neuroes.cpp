@@ -103,9 +103,10 @@ void CmaNeuroEs::doSaveState(annevo::StateWriter& out) const {
 void CmaNeuroEs::doLoadState(annevo::StateReader& in) {
   const std::size_t at = in.position();
   ipop_->load(in);
-  if (!handedOut().empty() && handedOut().size() != ipop_->lambda())
-    in.failAt(at, "a strategy of lambda " + std::to_string(handedOut().size()) + " (the batch handed out)",
-              std::to_string(ipop_->lambda()));
+  if (ipop_->current().asked() != !handedOut().empty() ||
+      (!handedOut().empty() && handedOut().size() != ipop_->lambda()))
+    in.failAt(at, "a strategy that asked for the " + std::to_string(handedOut().size()) + " networks handed out",
+              "lambda " + std::to_string(ipop_->lambda()) + (ipop_->current().asked() ? ", asked" : ", not asked"));
   lambda0_ = state::readIndex(in, std::numeric_limits<std::size_t>::max(), "lambda of the first run");
 }
 

@@ -200,6 +200,7 @@ std::size_t CmaEs::lambda() const { return s_->lambda; }
 std::size_t CmaEs::mu() const { return s_->mu; }
 double CmaEs::muEff() const { return s_->muEff; }
 CmaEsStop CmaEs::stop() const { return s_->stop; }
+bool CmaEs::asked() const { return s_->asked; }
 double CmaEs::sigma() const { return s_->sigma; }
 std::size_t CmaEs::generation() const { return s_->generation; }
 std::uint64_t CmaEs::evaluations() const { return s_->evaluations; }

@@ -121,10 +121,11 @@ void Population::load(annevo::StateReader& in, const Problem& problem) {
     Strategy s{readGenome(in, problem), 0, CmaEs({0.0}, 1.0)};
     s.age = static_cast<std::size_t>(in.u64());
     s.cma.load(in);
-    if (s.cma.dimension() != s.structure.connectionWeights().size())
-      in.failAt(
-          at, "a strategy over its structure's " + std::to_string(s.structure.connectionWeights().size()) + " weights",
-          std::to_string(s.cma.dimension()));
+    if (s.cma.dimension() != s.structure.connectionWeights().size() || !s.cma.asked())
+      in.failAt(at,
+                "a strategy over its structure's " + std::to_string(s.structure.connectionWeights().size()) +
+                    " weights that has asked for its offspring",
+                std::to_string(s.cma.dimension()) + " weights" + (s.cma.asked() ? "" : ", not asked"));
     strategies.push_back(std::move(s));
   }
   for (const Member& m : members) {

@@ -173,6 +173,17 @@ class AlgorithmState : public ::testing::TestWithParam<Case> {
     EXPECT_GT(std::set<std::string>(la.nets.begin(), la.nets.end()).size(), 3u) << where;
   }
 
+  // The state of an algorithm 10 networks into an online run, a received
+  // network waiting.
+  std::string savedInTheMiddle() {
+    std::unique_ptr<evo::AbstractEvolutionAlgorithm> a = setup_.make(kSeed);
+    Log log;
+    double last = 0.0;
+    runOnline(*a, 10, last, log);
+    a->receive(foreignNet(), 0.99, 40);
+    return stateOf(*a);
+  }
+
   static constexpr std::uint64_t kSeed = 21;
   evo::AlgorithmSetup setup_ = setupOf(GetParam());
 };
@@ -221,12 +232,7 @@ TEST_P(AlgorithmState, LoadedWithReceivedNetworksWaitingItContinuesIdentically) 
 }
 
 TEST_P(AlgorithmState, AStateTruncatedAnywhereIsAUserErrorNamingTheFile) {
-  std::unique_ptr<evo::AbstractEvolutionAlgorithm> a = setup_.make(kSeed);
-  Log log;
-  double last = 0.0;
-  runOnline(*a, 10, last, log);
-  a->receive(foreignNet(), 0.99, 40);
-  const std::string bytes = stateOf(*a);
+  const std::string bytes = savedInTheMiddle();
   // Every cut in the first 300 bytes, then 300 spread over the rest.
   std::vector<std::size_t> cuts;
   for (std::size_t n = 0; n < std::min<std::size_t>(300, bytes.size()); ++n) cuts.push_back(n);
@@ -243,6 +249,34 @@ TEST_P(AlgorithmState, AStateTruncatedAnywhereIsAUserErrorNamingTheFile) {
       ASSERT_EQ(std::string(e.what()).rfind("run/algorithm.state: corrupt state at byte ", 0), 0u) << e.what();
     }
   }
+}
+
+// A flipped bit anywhere: the state is refused with a UserError, or it is a
+// state the algorithm can continue from (a flipped bit in a weight or a
+// fitness is one) — never a crash or another exception, now or later.
+TEST_P(AlgorithmState, AStateWithADamagedByteLoadsOrIsAUserErrorNeverACrash) {
+  const std::string bytes = savedInTheMiddle();
+  annevo::Rng rng(77);
+  std::size_t refused = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    std::string damaged = bytes;
+    const std::size_t at = rng.index(damaged.size());
+    damaged[at] = static_cast<char>(damaged[at] ^ (1 << rng.index(8)));
+    std::unique_ptr<evo::AbstractEvolutionAlgorithm> b = setup_.make(kSeed);
+    annevo::StateReader in(damaged, "d.state");
+    try {
+      b->loadState(in);
+      in.expectEnd();
+      Log more;
+      double l = 0.0;
+      runOnline(*b, 7, l, more);
+      runBatches(*b, 3, more);
+    } catch (const annevo::UserError& e) {
+      ++refused;
+      ASSERT_EQ(std::string(e.what()).rfind("d.state: ", 0), 0u) << e.what();
+    }
+  }
+  EXPECT_GT(refused, 40u);  // most of a CMA-ES state is doubles, where any bits are a valid value
 }
 
 TEST_P(AlgorithmState, AStateOfAnotherSeedOrOtherParametersIsRefusedNamingWhatDiffers) {
