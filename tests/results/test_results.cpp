@@ -84,9 +84,15 @@ const std::vector<Published>& published() {
       {"eant_exploitation", "efficiency", PageKind::Script, "efficiency.py"},
       {"neat_paper", "neat", PageKind::Summaries, ""},
       {"neat_paper_variants", "neat", PageKind::Summaries, ""},
+      {"dpnv_neat_net_steps", "dpnv-difficulty", PageKind::Table, ""},
+      {"dpnv_neat_net_steps", "dpnv-difficulty", PageKind::Script, "unsolved.py"},
   };
   return list;
 }
+
+// A second showing of a file already in the list (its unsolved runs, by
+// unsolved.py): only its page is checked again.
+bool secondShowing(const Published& p) { return p.kind == PageKind::Script && p.script == "unsolved.py"; }
 
 // For test names and failure messages.
 void PrintTo(const Published& p, std::ostream* os) { *os << "data/" << p.data << ".json -> " << p.page << ".md"; }
@@ -185,6 +191,7 @@ std::string summaryCells(const json& row) {
 class Results : public testing::TestWithParam<Published> {};
 
 TEST_P(Results, RecordedSettingIsTheExperimentFiles) {
+  if (secondShowing(GetParam())) GTEST_SKIP() << "checked with its first showing";
   const json data = loadData(GetParam().data);
   const Prepared p = prepareFor(data);
   ASSERT_EQ(p.rows.size(), data.at("rows").size()) << data.at("file") << " has another number of rows";
@@ -257,6 +264,7 @@ TEST_P(Results, PageShowsTheRecordedRuns) {
 constexpr std::size_t kRerunsPerFile = 2, kFirstRuns = 8;
 
 TEST_P(Results, CheapRecordedRunsRerunIdentically) {
+  if (secondShowing(GetParam())) GTEST_SKIP() << "checked with its first showing";
   const json data = loadData(GetParam().data);
   const Prepared p = prepareFor(data);
   ASSERT_EQ(p.rows.size(), data.at("rows").size());
@@ -293,6 +301,7 @@ TEST_P(Results, CheapRecordedRunsRerunIdentically) {
 // --reuse makes of every copied run): a stored file that --reuse would refuse
 // shows here.
 TEST_P(Results, RecordedEvaluationsFitThePopulationModel) {
+  if (secondShowing(GetParam())) GTEST_SKIP() << "checked with its first showing";
   const json data = loadData(GetParam().data);
   const Prepared p = prepareFor(data);
   ASSERT_EQ(p.rows.size(), data.at("rows").size());
@@ -312,6 +321,7 @@ TEST_P(Results, RecordedEvaluationsFitThePopulationModel) {
 // the settings match row for row (parameters added since the file was written
 // read with their defaults) and every run passes the file checks.
 TEST_P(Results, ReuseOfTheStoredFileCopiesEveryRun) {
+  if (secondShowing(GetParam())) GTEST_SKIP() << "checked with its first showing";
   const json data = loadData(GetParam().data);
   const Prepared p = prepareFor(data);
   const tasks::ReusedRuns reused((kResults / "data" / (GetParam().data + ".json")).string());
@@ -325,6 +335,7 @@ TEST_P(Results, ReuseOfTheStoredFileCopiesEveryRun) {
 
 // docs/results/README.md's index gives every file's solved runs over all rows.
 TEST_P(Results, IndexShowsTheSolvedTotal) {
+  if (secondShowing(GetParam())) GTEST_SKIP() << "checked with its first showing";
   const json data = loadData(GetParam().data);
   long long solved = 0, runs = 0;
   for (const json& row : data.at("rows")) {
@@ -341,7 +352,10 @@ TEST_P(Results, IndexShowsTheSolvedTotal) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Pages, Results, testing::ValuesIn(published()),
-                         [](const testing::TestParamInfo<Published>& info) { return info.param.data; });
+                         [](const testing::TestParamInfo<Published>& info) {
+                           // A file shown twice (a table and a script's) is named twice.
+                           return info.param.data + (secondShowing(info.param) ? "_unsolved" : "");
+                         });
 
 // eant_table_6_5.md prints the medians of table A.1.3's runs: the rows of
 // experiments/table_6_5.json must be A.1.3's settings, row for row, and the
@@ -668,6 +682,7 @@ TEST(ResultFiles, GnarlProseRatiosAreTheStoredRuns) {
 // failures, generalization) are what the stored runs give.
 TEST(ResultFiles, NeatProseFiguresAreTheStoredRuns) {
   const json paper = loadData("neat_paper").at("rows"), variants = loadData("neat_paper_variants").at("rows");
+  const json netSteps = loadData("dpnv_neat_net_steps").at("rows");
   ASSERT_EQ(paper.size(), 3u);
   ASSERT_EQ(variants.size(), 3u);
   const auto ratio = [](const json& row) {
@@ -687,6 +702,11 @@ TEST(ResultFiles, NeatProseFiguresAreTheStoredRuns) {
     hi = std::max(hi, run.at("best_fitness").get<double>());
   }
   const json& gruau = paper[2].at("summary");
+  std::size_t three = netSteps.size();
+  for (std::size_t r = 0; r < netSteps.size(); ++r)
+    if (paramOf(netSteps[r], "net_steps") == 3) three = r;
+  ASSERT_LT(three, netSteps.size()) << "dpnv_neat_net_steps.json has no row with 3 net steps";
+  const json& s3 = netSteps[three].at("summary");
   expectProseSays(
       "neat",
       {
@@ -700,7 +720,44 @@ TEST(ResultFiles, NeatProseFiguresAreTheStoredRuns) {
           "(mean " + withThousands(std::llround(gruau.at("generalization").at("mean").get<double>())) +
               " of 625 starts against 286)",
           "best Gruau fitness " + fixed(lo, 3) + "-" + fixed(hi, 3),
+          "`--net-steps 3` with the latched timing gave " + std::to_string(s3.at("solved").get<int>()) + "/" +
+              std::to_string(s3.at("runs").get<int>()) + " at a mean of " +
+              withThousands(std::llround(s3.at("mean").get<double>())),
       });
+}
+
+// docs/results/dpnv-difficulty.md's figures for NEAT with 1, 2, 3 and 5 net
+// steps per action (its short answer, section 1 and its conclusions) are
+// what the stored runs give.
+TEST(ResultFiles, DpnvDifficultyNetStepsFiguresAreTheStoredRuns) {
+  const json rows = loadData("dpnv_neat_net_steps").at("rows");
+  std::map<int, json> byStep;
+  for (const json& row : rows) byStep[paramOf(row, "net_steps")] = row;
+  ASSERT_EQ(byStep.size(), 4u);
+  const auto solved = [&](int n) {
+    const json& s = byStep.at(n).at("summary");
+    return std::to_string(s.at("solved").get<int>()) + "/" + std::to_string(s.at("runs").get<int>());
+  };
+  const auto mean = [&](int n) { return withThousands(std::llround(figure(byStep.at(n), "mean"))); };
+  const auto generalization = [&](int n) {
+    return std::llround(byStep.at(n).at("summary").at("generalization").at("mean").get<double>());
+  };
+  const auto ratio = [&](int n) { return figure(byStep.at(n), "mean") / 33184.0; };
+  const double loRatio = std::min(ratio(2), ratio(3)), hiRatio = std::max(ratio(2), ratio(3));
+  const long long loGen = std::min(generalization(2), generalization(3)),
+                  hiGen = std::max(generalization(2), generalization(3));
+  expectProseSays("dpnv-difficulty",
+                  {
+                      "from " + solved(1) + " solved into " + solved(2) + " resp. " + solved(3) + " solved",
+                      "(mean " + mean(2) + " resp. " + mean(3) + " evaluations, generalization " +
+                          std::to_string(generalization(2)) + " resp. " + std::to_string(generalization(3)) + " of 625",
+                      "5 steps: " + solved(5),
+                      std::to_string(generalization(2)) + " at 2 steps, " + std::to_string(generalization(3)) +
+                          " at 3, " + std::to_string(generalization(5)) + " at 5",
+                      "NEAT lands within " + fixed(loRatio, 1) + "x-" + fixed(hiRatio, 1) + "x of the paper's mean",
+                      "(" + std::to_string(loGen) + "-" + std::to_string(hiGen) + " vs 286)",
+                      "generalization " + std::to_string(loGen) + "-" + std::to_string(hiGen) + ")",
+                  });
 }
 
 TEST(ResultFiles, AllResultFilesAreChecked) {
