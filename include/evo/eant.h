@@ -58,6 +58,10 @@ struct NodeGene : Gene {
   int depth = 0;      // outputs 0, a child one deeper than its parent
   int inputs = 0;     // number of direct children (the following subtrees)
   NodeType nType = NodeType::Hidden;
+  // The neuron's threshold (y = phi(net - threshold)). EANT has no bias genes:
+  // its own node genes keep 0; a genome converted from a received RTNN
+  // (Genome::fromRtnn) carries the sender's thresholds, never mutated.
+  double threshold = 0.0;
 };
 
 // A connection from node sourceId into targetId, the node gene whose direct
@@ -84,6 +88,18 @@ const Gene& base(const AnyGene& gene);
 Gene& base(AnyGene& gene);
 
 enum class InitMethod : std::uint8_t { Grow, Full };
+
+// The order in which toRtnn() adds the links into each neuron, i.e. the order
+// in which the RTNN sums them (floating-point sums depend on it).
+//   NodesFirst: the thesis's toRtnn() (5.3.2): the links from the node's node
+//               children first, then those of its input and jumper genes,
+//               each in gene order. Every genome EANT itself makes.
+//   Genes:      every child in gene order, the order the stack
+//               interpretation sums in. Genomes converted from an RTNN
+//               (fromRtnn) list a node's children in the RTNN's link order,
+//               so the decoded network sums exactly as the RTNN did.
+// Inherited by every clone and offspring.
+enum class LinkOrder : std::uint8_t { NodesFirst, Genes };
 
 // How initial genomes are built (thesis 4.4.2, tables 6.2, 6.3).
 struct InitConfig {
@@ -116,10 +132,11 @@ class Genome {
   // The minimal genome: one output node gene per output, without inputs.
   Genome(std::size_t inputs, std::size_t outputs);
 
-  // A genome from an explicit gene list (e.g. thesis figure 4.5). Ids and
-  // positions are taken as written; throws std::invalid_argument with
+  // A genome from an explicit gene list (e.g. thesis figure 4.5), decoded in
+  // `order`. Ids and positions are taken as written; throws std::invalid_argument with
   // validate()'s message if the list is not a valid genome.
-  static Genome fromGenes(std::size_t inputs, std::size_t outputs, std::vector<AnyGene> genes);
+  static Genome fromGenes(std::size_t inputs, std::size_t outputs, std::vector<AnyGene> genes,
+                          LinkOrder order = LinkOrder::NodesFirst);
 
   // Initialisation (thesis 4.4.2). Grow: every hidden node is hung below a
   // random node gene of the same output tree whose depth is below
@@ -133,7 +150,23 @@ class Genome {
   static Genome full(std::size_t inputs, std::size_t outputs, const InitConfig& config, annevo::Rng& rng);
   static Genome initial(std::size_t inputs, std::size_t outputs, const InitConfig& config, annevo::Rng& rng);
 
+  // A genome whose decoded network (toRtnn() with the same activations)
+  // computes exactly what `net` computes, step for step, bit for bit
+  // (docs/eant.md "Genomes from an RTNN"): one tree per output; every hidden
+  // neuron with a path to an output is one node gene, hung below the target
+  // of one of its links (a breadth-first search from the outputs, so its depth
+  // is its distance to an output); every other link is an input gene or a
+  // jumper (forward if its source is deeper than its target, else
+  // recurrent); weights and thresholds kept; LinkOrder::Genes, each node's
+  // children in the RTNN's order of its links; every learning rate
+  // `learningRate`. Hidden neurons without a path to an output cannot
+  // influence an output and are left out. Draws no random number.
+  // nullopt (reason in *whyNot) for a network with a weight or a threshold
+  // that is not finite (a genome's weights are finite, validate() rule 8).
+  static std::optional<Genome> fromRtnn(const ann::RTNN& net, double learningRate, std::string* whyNot = nullptr);
+
   std::size_t inputCount() const { return inputs_; }
+  LinkOrder linkOrder() const { return order_; }
   std::size_t outputCount() const { return outputs_; }
   const std::vector<AnyGene>& genes() const { return genes_; }
   std::size_t size() const { return genes_.size(); }
@@ -158,8 +191,9 @@ class Genome {
 
   // The RTNN of thesis 5.3.2 toRtnn(): input neurons first, then parseNeuron
   // creates a neuron per node gene (pre-order) with the links to the parents,
-  // then a reverse traversal with a stack adds the input and jumper links.
-  // Thresholds are 0 (the genome has no bias genes).
+  // then a reverse traversal with a stack adds the input and jumper links
+  // (LinkOrder::Genes: the traversal adds every node's links, children in
+  // gene order). Thresholds are the node genes' (0 unless converted).
   ann::RTNN toRtnn(ann::Activation hidden, ann::Activation output) const;
 
   // The direct interpretation: one step of the genome read right to left
@@ -167,7 +201,7 @@ class Genome {
   // jumpers w * (source's value of the previous step), forward jumpers
   // w * (source's value of this step, evaluating the source's subtree first
   // if needed), node genes pop their inputs, apply the activation to the sum
-  // and push weight * value. `out` receives the output node values.
+  // minus the threshold and push weight * value. `out` receives the output node values.
   void evaluate(ann::Activation hidden, ann::Activation output, StackState& state, std::span<const double> in,
                 std::span<double> out) const;
   StackState newState() const;
@@ -213,6 +247,7 @@ class Genome {
   std::size_t outputs_ = 0;
   std::vector<AnyGene> genes_;
   std::vector<std::size_t> nodePos_;  // [nodes] position of node gene id in genes_
+  LinkOrder order_ = LinkOrder::NodesFirst;
 };
 
 // How an exploitation generation makes offspring (docs/eant.md).
@@ -269,6 +304,9 @@ class Population {
   // Members whose fitness is not known yet, in order (the next batch).
   std::vector<std::size_t> pending() const;
   void setFitness(std::size_t member, double fitness);
+  // A member from elsewhere (Eant::doReceive): evaluated, with `fitness`, a
+  // new structure (age 0, no strategy); it competes from the next selection.
+  void addReceived(Genome genome, double fitness);
   // Thesis nextGeneration(): the next generation, from the current one once
   // every member is evaluated; exploration every N-th generation.
   void nextGeneration(annevo::Rng& rng);
@@ -325,11 +363,22 @@ class Eant : public AbstractEvolutionAlgorithm {
   // The population (Population::save) and the members of the batch handed out.
   void doSaveState(annevo::StateWriter& out) const override;
   void doLoadState(annevo::StateReader& in) override;
+  // A received network, converted by Genome::fromRtnn (learning rates
+  // GlobalLearningRate), becomes a candidate parent at the next doTell():
+  // a member with its sender's fitness and structure age 0, ranked with the
+  // generation (docs/swarm-evolution.md). Refused: networks fromRtnn cannot
+  // convert, and beyond PopulationSize waiting.
+  bool doReceive(const ann::RTNN& net, double senderFitness, std::uint64_t age) override;
 
  private:
   EANT::EantConfig config_;
   std::optional<EANT::Population> population_;
   std::vector<std::size_t> asked_;  // member indices of the last batch
+  struct Received {
+    EANT::Genome genome;
+    double fitness;
+  };
+  std::vector<Received> inbox_;  // networks taken since the last doTell()
 };
 
 }  // namespace evo

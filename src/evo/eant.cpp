@@ -138,6 +138,11 @@ void Population::setFitness(std::size_t member, double fitness) {
   members_[member].evaluated = true;
 }
 
+void Population::addReceived(Genome genome, double fitness) {
+  Member m{std::move(genome), fitness, true, 0};
+  members_.push_back(std::move(m));
+}
+
 std::vector<std::size_t> Population::ranking() const {
   // Best first; ties keep the population order (stable), so runs are
   // reproducible.
@@ -267,6 +272,7 @@ Eant::Eant(Problem problem, CommonConfig common, EANT::EantConfig config, std::u
 void Eant::doInit() {
   population_.emplace(problem(), config_, rng());
   asked_.clear();
+  inbox_.clear();
 }
 
 std::vector<ann::RTNN> Eant::doAsk() {
@@ -282,7 +288,24 @@ std::vector<ann::RTNN> Eant::doAsk() {
 bool Eant::doTell(std::span<const double> fitness) {
   for (std::size_t i = 0; i < asked_.size(); ++i) population_->setFitness(asked_[i], fitness[i]);
   asked_.clear();
+  // Received networks are candidate parents of this selection, with their
+  // sender's fitness (after the generation's own members: ties go to those).
+  for (Received& r : inbox_) population_->addReceived(std::move(r.genome), r.fitness);
+  inbox_.clear();
   population_->nextGeneration(rng());
+  return true;
+}
+
+bool Eant::doReceive(const ann::RTNN& net, double senderFitness, std::uint64_t /*age*/) {
+  // The sender's age counts its evaluations, not this population's
+  // generations; to this population the structure is new (age 0, as a
+  // structural mutation's offspring), so it has M generations of
+  // exploitation before an exploration may drop it. Learning rates: the
+  // RTNN carries none; GlobalLearningRate, every new gene's (thesis 4.4.2).
+  if (inbox_.size() >= config_.populationSize) return false;
+  std::optional<EANT::Genome> genome = EANT::Genome::fromRtnn(net, config_.globalLearningRate);
+  if (!genome) return false;
+  inbox_.push_back({std::move(*genome), senderFitness});
   return true;
 }
 

@@ -100,10 +100,11 @@ Genome::Genome(std::size_t inputs, std::size_t outputs) : inputs_(inputs), outpu
   reindex();
 }
 
-Genome Genome::fromGenes(std::size_t inputs, std::size_t outputs, std::vector<AnyGene> genes) {
+Genome Genome::fromGenes(std::size_t inputs, std::size_t outputs, std::vector<AnyGene> genes, LinkOrder order) {
   Genome g;
   g.inputs_ = inputs;
   g.outputs_ = outputs;
+  g.order_ = order;
   g.genes_ = std::move(genes);
   // Index by id as written; validate() reports ids that do not index densely.
   std::size_t nodes = 0;
@@ -207,6 +208,109 @@ Genome Genome::initial(std::size_t inputs, std::size_t outputs, const InitConfig
   return config.method == InitMethod::Full ? full(inputs, outputs, config, rng) : grow(inputs, outputs, config, rng);
 }
 
+std::optional<Genome> Genome::fromRtnn(const ann::RTNN& net, double learningRate, std::string* whyNot) {
+  auto refuse = [whyNot](std::string why) -> std::optional<Genome> {
+    if (whyNot) *whyNot = std::move(why);
+    return std::nullopt;
+  };
+  const std::vector<ann::Neuron>& neurons = net.neurons();
+  const std::vector<ann::Link>& links = net.links();
+  for (const ann::Neuron& x : neurons)
+    if (x.type != ann::NeuronType::Input && !std::isfinite(x.theta))
+      return refuse("neuron " + std::to_string(x.id) + " has a threshold that is not finite");
+  for (const ann::Link& l : links)
+    if (!std::isfinite(l.weight))
+      return refuse("link " + std::to_string(l.from) + " -> " + std::to_string(l.to) +
+                    " has a weight that is not finite");
+  const std::size_t inputs = net.incount(), outputs = net.outcount(), n = neurons.size();
+  // Neuron indices: inputs [0, inputs), outputs [inputs, inputs + outputs), hidden after.
+  std::vector<std::vector<std::size_t>> into(n);  // [neurons] incoming link indices, in the RTNN's order
+  std::vector<std::size_t> from(links.size());    // [links] source neuron index
+  for (std::size_t k = 0; k < links.size(); ++k) {
+    from[k] = net.indexOf(links[k].from);
+    into[net.indexOf(links[k].to)].push_back(k);
+  }
+  // 1. Breadth-first from the outputs against the links: a hidden neuron
+  //    reached first through link k hangs below k's target (its tree link).
+  //    Neurons never reached have no path to an output.
+  constexpr std::size_t none = static_cast<std::size_t>(-1);
+  std::vector<std::size_t> treeLink(n, none);
+  std::vector<int> depth(n, -1);
+  std::vector<std::size_t> queue;
+  for (std::size_t o = 0; o < outputs; ++o) {
+    depth[inputs + o] = 0;
+    queue.push_back(inputs + o);
+  }
+  for (std::size_t q = 0; q < queue.size(); ++q) {
+    const std::size_t t = queue[q];
+    for (std::size_t k : into[t]) {
+      const std::size_t s = from[k];
+      if (neurons[s].type != ann::NeuronType::Hidden || depth[s] >= 0) continue;
+      depth[s] = depth[t] + 1;
+      treeLink[s] = k;
+      queue.push_back(s);
+    }
+  }
+  // 2. Prefix order, tree by tree: a node gene, then one gene per incoming
+  //    link in the RTNN's order, a tree link's gene being its source's whole
+  //    subtree. Node ids in this order (outputs 0..outputs-1 first);
+  //    jumpers name their source by neuron index until every id is known.
+  Genome g;
+  g.inputs_ = inputs;
+  g.outputs_ = outputs;
+  g.order_ = LinkOrder::Genes;
+  std::vector<int> nodeId(n, -1);
+  for (std::size_t o = 0; o < outputs; ++o) nodeId[inputs + o] = static_cast<int>(o);
+  int nextId = static_cast<int>(outputs);
+  struct Frame {
+    std::size_t neuron;
+    std::size_t next;  // position in into[neuron] of the next child
+  };
+  std::vector<Frame> frames;
+  auto openNode = [&](std::size_t t, int parentId, double weight) {
+    const bool output = neurons[t].type == ann::NeuronType::Output;
+    if (!output) nodeId[t] = nextId++;
+    NodeGene node =
+        makeNode(nodeId[t], parentId, depth[t], output ? NodeType::Output : NodeType::Hidden, weight, learningRate);
+    node.inputs = static_cast<int>(into[t].size());
+    node.threshold = neurons[t].theta;
+    g.genes_.emplace_back(node);
+    frames.push_back({t, 0});
+  };
+  for (std::size_t o = 0; o < outputs; ++o) {
+    openNode(inputs + o, -1, 0.0);
+    while (!frames.empty()) {
+      Frame& f = frames.back();
+      if (f.next == into[f.neuron].size()) {
+        frames.pop_back();
+        continue;
+      }
+      const std::size_t t = f.neuron, k = into[t][f.next++];
+      const std::size_t s = from[k];
+      if (neurons[s].type == ann::NeuronType::Input) {
+        g.genes_.emplace_back(makeInput(static_cast<int>(s), links[k].weight, learningRate));
+      } else if (treeLink[s] == k) {
+        openNode(s, nodeId[t], links[k].weight);  // invalidates f
+      } else {
+        JumperGene j;
+        j.sourceId = static_cast<int>(s);  // a neuron index until step 3
+        j.targetId = nodeId[t];
+        j.jType = depth[s] > depth[t] ? JumperType::Forward : JumperType::Recurrent;
+        j.weight = links[k].weight;
+        j.learningRate = learningRate;
+        g.genes_.emplace_back(j);
+      }
+    }
+  }
+  // 3. Jumper sources as node ids.
+  for (AnyGene& gene : g.genes_)
+    if (auto* j = std::get_if<JumperGene>(&gene)) j->sourceId = nodeId[static_cast<std::size_t>(j->sourceId)];
+  g.reindex();
+  if (const std::string err = g.validate(); !err.empty())
+    throw std::logic_error("EANT genome from an RTNN is not valid: " + err);
+  return g;
+}
+
 void Genome::reindex() {
   std::size_t nodes = 0;
   for (const AnyGene& gene : genes_)
@@ -277,6 +381,7 @@ std::string Genome::validate() const {
     if (parent < 0 && !std::holds_alternative<NodeGene>(gene)) return at + "a connection gene outside every output tree";
     if (const auto* n = std::get_if<NodeGene>(&gene)) {
       if (n->inputs < 0) return at + "node " + str(n->id) + " declares a negative number of inputs";
+      if (!std::isfinite(n->threshold)) return at + "node " + str(n->id) + " has a threshold that is not finite";
       if (parent < 0) {
         if (n->nType != NodeType::Output || n->id < 0 || n->id >= static_cast<int>(outputs_))
           return at + "a tree root must be an output node gene with id < " + str(outputs_);
@@ -352,7 +457,7 @@ ann::RTNN Genome::toRtnn(ann::Activation hidden, ann::Activation output) const {
       if (f.left == 0) {
         const auto& n = std::get<NodeGene>(genes_[f.pos]);
         frames.pop_back();
-        if (!frames.empty()) {
+        if (!frames.empty() && order_ == LinkOrder::NodesFirst) {
           const auto& parent = std::get<NodeGene>(genes_[frames.back().pos]);
           net.addLink(first + n.id, first + parent.id, n.weight);
         }
@@ -362,14 +467,16 @@ ann::RTNN Genome::toRtnn(ann::Activation hidden, ann::Activation output) const {
       f.child = subtreeEnd(c);
       --f.left;
       if (const auto* n = std::get_if<NodeGene>(&genes_[c])) {
-        net.addHiddenNeuron(hidden, 0.0, first + n->id);
+        net.addHiddenNeuron(hidden, n->threshold, first + n->id);
         frames.push_back({c, c + 1, n->inputs});
       }
     }
+    if (root.threshold != 0.0) net.setTheta(first + root.id, root.threshold);
   }
   // 3. Reverse traversal: genes go on a stack; a node gene takes as many
-  //    genes off the stack as it has inputs, adding a link for every input
-  //    and jumper gene among them, then goes on the stack itself.
+  //    genes off the stack as it has inputs (its children, in gene order),
+  //    adding a link for every input and jumper gene among them (and, in
+  //    LinkOrder::Genes, for every node child), then goes on the stack itself.
   std::vector<std::size_t> stack;
   for (std::size_t p = genes_.size(); p-- > 0;) {
     if (const auto* n = std::get_if<NodeGene>(&genes_[p])) {
@@ -378,6 +485,10 @@ ann::RTNN Genome::toRtnn(ann::Activation hidden, ann::Activation output) const {
         stack.pop_back();
         if (const auto* in = std::get_if<InputGene>(&g)) net.addLink(in->inputId, first + n->id, in->weight);
         else if (const auto* j = std::get_if<JumperGene>(&g)) net.addLink(first + j->sourceId, first + n->id, j->weight);
+        else if (order_ == LinkOrder::Genes) {
+          const auto& child = std::get<NodeGene>(g);
+          net.addLink(first + child.id, first + n->id, child.weight);
+        }
       }
     }
     stack.push_back(p);
@@ -414,7 +525,8 @@ void Genome::evaluateRange(std::size_t begin, std::size_t end, ann::Activation h
         sum += state.stack.back();
         state.stack.pop_back();
       }
-      const double v = ann::ActivationFunctions::apply(n.nType == NodeType::Output ? output : hidden, sum);
+      const double v =
+          ann::ActivationFunctions::apply(n.nType == NodeType::Output ? output : hidden, sum - n.threshold);
       state.current[static_cast<std::size_t>(n.id)] = v;
       state.computed[static_cast<std::size_t>(n.id)] = 1;
       state.stack.push_back(n.weight * v);

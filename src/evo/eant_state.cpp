@@ -1,4 +1,5 @@
 // EANT's saved state (include/evo/eant.h Population::save/load, Eant::doSaveState).
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <variant>
@@ -22,6 +23,7 @@ void writeGene(annevo::StateWriter& out, const AnyGene& gene) {
     out.i64(n->depth);
     out.i64(n->inputs);
     out.u64(static_cast<std::uint64_t>(n->nType));
+    out.f64(n->threshold);
   } else if (const auto* j = std::get_if<JumperGene>(&gene)) {
     out.i64(j->sourceId);
     out.i64(j->targetId);
@@ -45,6 +47,7 @@ AnyGene readGene(annevo::StateReader& in) {
       n.depth = state::readInt(in, "a depth");
       n.inputs = state::readInt(in, "a number of inputs");
       n.nType = static_cast<NodeType>(state::readInt(in, "a node type", 0, 1));
+      n.threshold = in.f64();
       return n;
     }
     case GeneType::Jumper: {
@@ -65,16 +68,18 @@ AnyGene readGene(annevo::StateReader& in) {
 }
 
 void writeGenome(annevo::StateWriter& out, const Genome& genome) {
+  out.u64(static_cast<std::uint64_t>(genome.linkOrder()));
   out.count(genome.size());
   for (const AnyGene& gene : genome.genes()) writeGene(out, gene);
 }
 
 Genome readGenome(annevo::StateReader& in, const Problem& problem) {
   const std::size_t at = in.position();
+  const auto order = static_cast<LinkOrder>(state::readInt(in, "a link order", 0, 1));
   std::vector<AnyGene> genes(state::countOf(in, 25));
   for (AnyGene& gene : genes) gene = readGene(in);
   try {
-    return Genome::fromGenes(problem.inputs, problem.outputs, std::move(genes));
+    return Genome::fromGenes(problem.inputs, problem.outputs, std::move(genes), order);
   } catch (const std::invalid_argument& e) {
     in.failAt(at, "an EANT genome", e.what());
   }
@@ -146,6 +151,11 @@ void Population::load(annevo::StateReader& in, const Problem& problem) {
 void Eant::doSaveState(annevo::StateWriter& out) const {
   population_->save(out);
   state::writeIndices(out, asked_);
+  out.count(inbox_.size());
+  for (const Received& r : inbox_) {
+    EANT::writeGenome(out, r.genome);
+    out.f64(r.fitness);
+  }
 }
 
 void Eant::doLoadState(annevo::StateReader& in) {
@@ -155,6 +165,19 @@ void Eant::doLoadState(annevo::StateReader& in) {
   if (asked_.size() != handedOut().size())
     in.failAt(at, "the " + std::to_string(handedOut().size()) + " members of the batch handed out",
               std::to_string(asked_.size()));
+  const std::size_t waiting = state::countOf(in, 33);
+  if (waiting > config_.populationSize)
+    in.fail("at most PopulationSize = " + std::to_string(config_.populationSize) + " received networks waiting",
+            std::to_string(waiting));
+  std::vector<Received> inbox;
+  for (std::size_t k = 0; k < waiting; ++k) {
+    EANT::Genome genome = EANT::readGenome(in, problem());
+    const std::size_t fitnessAt = in.position();
+    const double fitness = in.f64();
+    if (std::isnan(fitness)) in.failAt(fitnessAt, "a received network's fitness", "NaN");
+    inbox.push_back({std::move(genome), fitness});
+  }
+  inbox_ = std::move(inbox);
 }
 
 }  // namespace evo

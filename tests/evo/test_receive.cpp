@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "evo/eant.h"
 #include "evo/factory.h"
 #include "evo/gnarl.h"
 #include "evo/neat.h"
@@ -172,8 +173,106 @@ TEST(Receive, OneNeatKeepsTheSendersNeuronIds) {
             1);
 }
 
+std::unique_ptr<evo::AbstractEvolutionAlgorithm> makeEant(evo::ParamMap params) {
+  params["HiddenActivation"] = "tanh";
+  params["OutputActivation"] = "tanh";
+  return evo::EvolutionAlgorithmFactory::getEvolutionAlgorithm("eant", params, kProblem, 7);
+}
+
+// The members of an EANT population that are the foreign net (as it behaves).
+std::size_t foreignMembers(const evo::AbstractEvolutionAlgorithm& a) {
+  std::size_t n = 0;
+  for (const evo::EANT::Member& m : dynamic_cast<const evo::Eant&>(a).population().members())
+    n += behavesLike(m.genome.toRtnn(Activation::Tanh, Activation::Tanh), foreignNet());
+  return n;
+}
+
+// Networks of a batch with the foreign net's structure (1 hidden neuron, 4
+// links; EANT's own initial genomes here have 7 links).
+std::size_t withForeignShape(const std::vector<RTNN>& batch) {
+  return static_cast<std::size_t>(std::count_if(
+      batch.begin(), batch.end(), [](const RTNN& n) { return n.hiddencount() == 1 && n.linkcount() == 4; }));
+}
+
+TEST(Receive, EantRanksAReceivedNetAmongTheParents) {
+  // Defaults: mu 10, lambda 20, PopulationSize 230, ES exploitation.
+  auto a = makeEant({});
+  const std::vector<RTNN> batch = a->ask();
+  ASSERT_EQ(batch.size(), 230u);
+  EXPECT_EQ(withForeignShape(batch), 0u);
+  ASSERT_TRUE(a->receive(foreignNet(), 0.9, 40));
+  EXPECT_EQ(foreignMembers(*a), 0u);  // not before the next selection
+  a->tell(scores(batch));
+  // It is the best member now, with its sender's fitness, not evaluated
+  // again, a new structure (age 0, one generation lived) ...
+  const auto& members = dynamic_cast<const evo::Eant&>(*a).population().members();
+  ASSERT_EQ(members.size(), 230u);
+  EXPECT_TRUE(behavesLike(members.front().genome.toRtnn(Activation::Tanh, Activation::Tanh), foreignNet()));
+  EXPECT_EQ(members.front().fitness, 0.9);
+  EXPECT_TRUE(members.front().evaluated);
+  EXPECT_EQ(members.front().age, 1u);
+  EXPECT_EQ(foreignMembers(*a), 1u);
+  // ... and a parent: lambda of the next batch are its mutated offspring.
+  const std::vector<RTNN> next = a->ask();
+  ASSERT_EQ(next.size(), 200u);
+  EXPECT_EQ(withForeignShape(next), 20u);
+  for (const RTNN& n : next)
+    if (withForeignShape({n}) == 1) {
+      EXPECT_FALSE(behavesLike(n, foreignNet()));
+    }
+
+  // A poor sender's net is ranked too, and not selected.
+  auto b = makeEant({});
+  const std::vector<RTNN> other = b->ask();
+  ASSERT_TRUE(b->receive(foreignNet(), -1.0, 40));
+  b->tell(scores(other));
+  EXPECT_EQ(foreignMembers(*b), 0u);
+  EXPECT_EQ(withForeignShape(b->ask()), 0u);
+}
+
+// True if `net` has links with all four weights of the foreign net (EANT's
+// own weights are drawn from U[-1, 1]; structural mutation keeps weights).
+bool carriesForeignWeights(const RTNN& net) {
+  for (const double w : {0.375, -0.625, 0.8125, 0.4375})
+    if (std::none_of(net.links().begin(), net.links().end(), [w](const ann::Link& l) { return l.weight == w; }))
+      return false;
+  return true;
+}
+
+TEST(Receive, EantProtectsAReceivedStructureInExplorationForMGenerations) {
+  // Every generation explores (N = 1): the best half survives, and members
+  // younger than M generations. A poor received net survives with M = 80 and
+  // has a structurally mutated clone;
+  // with M = 1 it is dropped.
+  for (const std::string M : {"80", "1"}) {
+    SCOPED_TRACE("M = " + M);
+    auto a = makeEant({{"N", "1"}, {"M", M}, {"mu", "2"}, {"lambda", "3"}, {"PopulationSize", "10"}});
+    const std::vector<RTNN> batch = a->ask();
+    ASSERT_TRUE(a->receive(foreignNet(), -1.0, 40));
+    a->tell(scores(batch));
+    const auto& members = dynamic_cast<const evo::Eant&>(*a).population().members();
+    EXPECT_EQ(std::count_if(members.begin(), members.end(),
+                            [](const evo::EANT::Member& m) { return m.evaluated && m.fitness == -1.0; }),
+              M == "80" ? 1 : 0);
+    const std::vector<RTNN> next = a->ask();  // the clones
+    EXPECT_EQ(std::count_if(next.begin(), next.end(), carriesForeignWeights), M == "80" ? 1 : 0);
+  }
+}
+
+TEST(Receive, EantWithCmaEsGivesAReceivedBestNetAStrategy) {
+  // The first exploitation generation starts one CMA-ES per best-mu member
+  // (sigma CmaStepSize): the received net, the best, is one of them.
+  auto a = makeEant({{"Exploitation", "cma-es"}, {"mu", "3"}, {"lambda", "4"}, {"PopulationSize", "20"}});
+  const std::vector<RTNN> batch = a->ask();
+  ASSERT_TRUE(a->receive(foreignNet(), 0.9, 40));
+  a->tell(scores(batch));
+  const std::vector<RTNN> next = a->ask();
+  ASSERT_EQ(next.size(), 12u);
+  EXPECT_EQ(withForeignShape(next), 4u);
+}
+
 TEST(Receive, TheSameReceptionsGiveTheSameRunAndChangeIt) {
-  for (const std::string name : {"gnarl-classic", "gnarl-island", "neat", "one-neat"}) {
+  for (const std::string name : {"gnarl-classic", "gnarl-island", "neat", "one-neat", "eant"}) {
     SCOPED_TRACE(name);
     const int rounds = name == "gnarl-island" ? 30 : 6;
     const auto with = run(name, rounds, 2), again = run(name, rounds, 2), without = run(name, rounds, -1);
@@ -185,6 +284,8 @@ TEST(Receive, TheSameReceptionsGiveTheSameRunAndChangeIt) {
 TEST(Receive, RefusedNetworksChangeNothing) {
   RTNN wrongShape(4, 1, Activation::Tanh);
   wrongShape.addLink(0, 4, 1.0);
+  RTNN nanWeight = foreignNet();  // EANT cannot convert it (a genome's weights are finite)
+  nanWeight.setWeight(0, 5000, std::nan(""));
   for (const evo::AlgorithmInfo& info : evo::EvolutionAlgorithmFactory::algorithms()) {
     SCOPED_TRACE(info.name);
     auto a = make(info.name);
@@ -193,6 +294,9 @@ TEST(Receive, RefusedNetworksChangeNothing) {
       const std::vector<RTNN> batch = a->ask(), other = b->ask();
       EXPECT_FALSE(a->receive(wrongShape, 0.9, 1));
       EXPECT_FALSE(a->receive(foreignNet(), std::nan(""), 1));
+      if (info.name == "eant") {
+        EXPECT_FALSE(a->receive(nanWeight, 0.9, 1));
+      }
       ASSERT_EQ(batch.size(), other.size());
       for (std::size_t i = 0; i < batch.size(); ++i) EXPECT_TRUE(batch[i].sameNetwork(other[i]));
       a->tell(scores(batch));
@@ -213,13 +317,18 @@ TEST(Receive, FixedShapeAndPopulationFreeAlgorithmsRefuse) {
 }
 
 TEST(Receive, AtMostAPopulationWaits) {
-  auto a = make("gnarl-island", 7, "3");
-  a->ask();
-  EXPECT_TRUE(a->receive(foreignNet(), 0.9, 1));
-  EXPECT_TRUE(a->receive(foreignNet(), 0.8, 1));
-  EXPECT_TRUE(a->receive(foreignNet(), 0.7, 1));
-  EXPECT_FALSE(a->receive(foreignNet(), 0.6, 1));
-  EXPECT_EQ(a->receivedCount(), 3u);
+  std::vector<std::unique_ptr<evo::AbstractEvolutionAlgorithm>> algorithms;
+  algorithms.push_back(make("gnarl-island", 7, "3"));
+  algorithms.push_back(makeEant({{"mu", "1"}, {"lambda", "2"}, {"PopulationSize", "3"}}));
+  for (const auto& a : algorithms) {
+    SCOPED_TRACE(a->name());
+    a->ask();
+    EXPECT_TRUE(a->receive(foreignNet(), 0.9, 1));
+    EXPECT_TRUE(a->receive(foreignNet(), 0.8, 1));
+    EXPECT_TRUE(a->receive(foreignNet(), 0.7, 1));
+    EXPECT_FALSE(a->receive(foreignNet(), 0.6, 1));
+    EXPECT_EQ(a->receivedCount(), 3u);
+  }
 }
 
 }  // namespace
