@@ -101,6 +101,7 @@ class RobotController : public sim::ControllerComponentBase, public FoodListener
   long long evaluationsDone() const { return evaluation_; }
   long long foodFound() const { return foodTotal_; }
   std::optional<double> bestFitness() const { return bestNet_ ? std::optional<double>(bestFitness_) : std::nullopt; }
+  std::optional<EvolutionStatus> evolutionStatus() const override;
   const std::vector<double>& reevaluationScores() const { return reevalScores_; }
   const AnnDriver& driver() const { return *driver_; }
   // The network under evaluation (the one the driver steps, compiled).

@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -110,6 +111,17 @@ class ControllerComponentBase : public GMComponent {
   annevo::UserError paramError(const std::string& key, const std::string& expected, const std::string& got) const {
     return paramOrigin().error(key, "parameter " + key + " = \"" + got + "\": expected " + expected);
   }
+
+  // What an evolving controller reports for the host's progress line
+  // (swarmsim --progress): evaluations made, the algorithm's completed
+  // generations, the best fitness so far and the last evaluation's fitness.
+  // Controllers that do not evolve keep the default (nothing to report).
+  struct EvolutionStatus {
+    std::uint64_t evaluations = 0;
+    std::uint64_t generation = 0;
+    std::optional<double> best, last;
+  };
+  virtual std::optional<EvolutionStatus> evolutionStatus() const { return std::nullopt; }
 
   // The run's output folder and this controller's own seeded generator.
   const std::string& outputDir() const { return binding_.outputDir; }

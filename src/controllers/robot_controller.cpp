@@ -122,6 +122,15 @@ RobotControllerConfig RobotControllerConfig::from(const annevo::ParamSet& p) {
   return c;
 }
 
+std::optional<sim::ControllerComponentBase::EvolutionStatus> RobotController::evolutionStatus() const {
+  EvolutionStatus s;
+  s.evaluations = static_cast<std::uint64_t>(std::max(0LL, evaluation_));
+  s.generation = algorithm_ ? algorithm_->generation() : 0;
+  s.best = bestFitness();
+  s.last = lastFitness_;
+  return s;
+}
+
 void RobotController::initialize() {
   const annevo::ParamOrigin origin = paramOrigin();
   // 1. The controller's own parameters; the driver, the fitness function

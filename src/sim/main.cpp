@@ -39,6 +39,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <thread>
@@ -57,6 +58,7 @@
 #include "progress.h"
 #include "scene_recorder.h"
 #include "seeds.h"
+#include "sim/controller.h"
 #include "simulation.h"
 #ifdef SWARMSIM_HAVE_RENDER
 #include "render.h"
@@ -100,6 +102,43 @@ struct Options {
 
 volatile std::sig_atomic_t interruptSignal = 0;
 extern "C" void onInterrupt(int signal) { interruptSignal = signal; }
+
+// The evolving robots' part of the progress line: how many evolve, their
+// completed generations (the least and the most), evaluations made, the
+// swarm's best fitness so far and the robots' mean last fitness.
+std::string evolutionProgress(const std::vector<sim::ControllerComponentBase*>& controllers) {
+  std::size_t robots = 0, lastCount = 0;
+  std::uint64_t evaluations = 0, genMin = std::numeric_limits<std::uint64_t>::max(), genMax = 0;
+  std::optional<double> best;
+  double lastSum = 0;
+  for (const sim::ControllerComponentBase* c : controllers) {
+    const auto s = c->evolutionStatus();
+    if (!s) continue;
+    ++robots;
+    evaluations += s->evaluations;
+    genMin = std::min(genMin, s->generation);
+    genMax = std::max(genMax, s->generation);
+    if (s->best && (!best || *s->best > *best)) best = s->best;
+    if (s->last) {
+      lastSum += *s->last;
+      ++lastCount;
+    }
+  }
+  if (robots == 0) return {};
+  std::string text = ", " + std::to_string(robots) + (robots == 1 ? " robot" : " robots") + ": generation " +
+                     std::to_string(genMin) + (genMax != genMin ? "-" + std::to_string(genMax) : std::string()) + ", " +
+                     std::to_string(evaluations) + " evaluations";
+  char figures[96];
+  if (best) {
+    std::snprintf(figures, sizeof figures, ", best %.4g", *best);
+    text += figures;
+  }
+  if (lastCount > 0) {
+    std::snprintf(figures, sizeof figures, ", mean last %.4g", lastSum / static_cast<double>(lastCount));
+    text += figures;
+  }
+  return text;
+}
 
 // SIGINT and SIGTERM end the run after the current tick (see the top).
 void catchInterrupts() {
@@ -344,7 +383,16 @@ int run(const Options& o) {
     }
   } failedRun{manifest, manifestFile, simulation};
   std::optional<sim::OfflineSummary> offlineRun;
-  if (offline) offlineRun = sim::runOffline(scenario, offlineName, *offline, o.workers, interruptSignal);
+  if (offline)
+    offlineRun = sim::runOffline(scenario, offlineName, *offline, o.workers, interruptSignal,
+                                 [&](const sim::OfflineSummary& s) {
+                                   if (!progress.due()) return;
+                                   const double wall =
+                                       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+                                   progress.show("offline, " + std::to_string(s.worlds) + " evaluation worlds in " +
+                                                 annevo::cli::durationText(wall) +
+                                                 evolutionProgress(simulation.gameManager().controllers()));
+                                 });
 #ifdef SWARMSIM_HAVE_RENDER
   // The window's pace: a frame every perFrame ticks, at the window's speed
   // (real time by default; keys in render.h). Paused, it only redraws.
@@ -388,10 +436,10 @@ int run(const Options& o) {
     if ((done & 63) == 0 && progress.due()) {
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       char text[200];
-      std::snprintf(text, sizeof text, "%.1f of %.1f s simulated (%.0f%%), tick %llu, %.0f steps/s, %.2fx real time",
+      std::snprintf(text, sizeof text, "%.1f of %.1f s simulated (%.0f%%), %.2fx real time",
                     simulation.time(), static_cast<double>(total) * dt, 100.0 * static_cast<double>(done) / total,
-                    static_cast<unsigned long long>(done), done / wall, simulation.time() / wall);
-      progress.show(std::string(text) + ", about " +
+                    simulation.time() / wall);
+      progress.show(std::string(text) + evolutionProgress(simulation.gameManager().controllers()) + ", about " +
                     annevo::cli::durationText(wall * static_cast<double>(total - done) / static_cast<double>(done)) +
                     " to go");
     }

@@ -244,7 +244,8 @@ double evaluateOffline(const Scenario& scenario, const std::string& controllerNa
 }
 
 OfflineSummary runOffline(const Scenario& scenario, const std::string& controllerName, OfflineEvolution& controller,
-                          unsigned workers, const volatile std::sig_atomic_t& stop) {
+                          unsigned workers, const volatile std::sig_atomic_t& stop,
+                          const std::function<void(const OfflineSummary&)>& afterBatch) {
   distributed::Cluster& cluster = distributed::Cluster::current();
   if (cluster.distributed() && workers > 1)
     throw annevo::UserError("--workers " + std::to_string(workers) +
@@ -290,6 +291,7 @@ OfflineSummary runOffline(const Scenario& scenario, const std::string& controlle
     controller.tell(scores);
     ++summary.batches;
     summary.worlds += batch.size();
+    if (afterBatch) afterBatch(summary);
   }
 }
 

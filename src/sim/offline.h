@@ -22,6 +22,7 @@
 
 #include <csignal>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -76,9 +77,11 @@ struct OfflineSummary {
 // Runs the offline evolution of `controller` (the host world's, named
 // `controllerName`) to its end: begin(), then batch after batch. Checks
 // `stop` (a signal's number, 0 = go on) between evaluations on one machine,
-// between batches in an MPI job.
+// between batches in an MPI job. `afterBatch`, when given, is called after
+// every batch was told (e.g. for a progress line).
 OfflineSummary runOffline(const Scenario& scenario, const std::string& controllerName, OfflineEvolution& controller,
-                          unsigned workers, const volatile std::sig_atomic_t& stop);
+                          unsigned workers, const volatile std::sig_atomic_t& stop,
+                          const std::function<void(const OfflineSummary&)>& afterBatch = {});
 
 // An MPI worker rank of a swarmsim run that is not --seeds: evaluates what
 // rank 0 sends (the scenario read on the first evaluation) until rank 0

@@ -75,6 +75,19 @@ def main():
             out, err = run(swarmsim + ["--output", os.path.join(d, "c"), "--quiet", "--progress", "always"],
                            stderr_tty=True)
             check("swarmsim --quiet: no progress", "s simulated" not in err)
+        # An evolving robot: its generation, evaluations and fitness figures.
+        with tempfile.TemporaryDirectory() as d:
+            evolving = [swarmsim[0], os.path.join(source, "scenarios", "food_gathering.xml"), "--seconds", "300",
+                        "--output", os.path.join(d, "online")]
+            out, err = run(evolving, stderr_tty=True)
+            check("swarmsim evolving online: generation, evaluations, best and mean fitness",
+                  "1 robot: generation " in err and " evaluations, best " in err and ", mean last " in err)
+            offline = [swarmsim[0], os.path.join(source, "scenarios", "offline_obstacle_avoidance.xml"),
+                       "--output", os.path.join(d, "offline")]
+            out, err = run(offline, stderr_tty=True)
+            check("swarmsim offline: evaluation worlds, generation, best",
+                  "swarmsim: offline, " in err and " evaluation worlds in " in err and ": generation " in err
+                  and ", best " in err)
     return 1 if failures else 0
 
 
