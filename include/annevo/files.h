@@ -25,6 +25,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <ostream>
 #include <span>
 #include <string>
@@ -68,6 +69,12 @@ void writeFileAtomically(const std::string& path, std::string_view bytes, const 
 // file is written to its temporary first; the renames follow only when all
 // were written (on a failed rename the remaining temporaries are removed).
 void writeFilesAtomically(std::span<const std::pair<std::string, std::string_view>> files);
+
+// Held by writeFileAtomically() and writeFilesAtomically() for their whole
+// work (recursive: a holder may write too). A process that must end at once
+// (annevo's signal handling, src/cli/interrupt.h) takes it first, so it ends
+// between atomic writes and leaves no temporary file and no half-written one.
+std::recursive_mutex& atomicWriteLock();
 
 // Creates the folder `path` if it does not exist (only that folder: its
 // parent must exist). UserError when the parent is missing, when `path` is

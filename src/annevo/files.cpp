@@ -263,7 +263,13 @@ std::string checkOutputFile(const std::string& path, const std::string& what) {
   return target;
 }
 
+std::recursive_mutex& atomicWriteLock() {
+  static std::recursive_mutex lock;
+  return lock;
+}
+
 void writeFileAtomically(const std::string& path, std::string_view bytes, const std::string& what) {
+  const std::lock_guard<std::recursive_mutex> hold(atomicWriteLock());
   const std::string target = checkOutputFile(path, what);
   const mode_t mode = checkReplaceable(path, target, what);
   auto [fd, temp] = createTemporary(path, target, what);
@@ -274,6 +280,7 @@ void writeFileAtomically(const std::string& path, std::string_view bytes, const 
 }
 
 void writeFilesAtomically(std::span<const std::pair<std::string, std::string_view>> files) {
+  const std::lock_guard<std::recursive_mutex> hold(atomicWriteLock());
   struct Pending {
     std::string path, target, temp;
   };

@@ -3,6 +3,7 @@
 
 #include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/utsname.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -10,6 +11,7 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <thread>
 #include <nlohmann/json.hpp>
 
 #include "annevo/error.h"
@@ -55,6 +57,7 @@ void Manifest::write(const std::string& path, const std::string& ended) {
   j["command"] = arguments_;
   char cwd[4096];
   j["workingDirectory"] = ::getcwd(cwd, sizeof cwd) ? std::string(cwd) : std::string();
+  j["machine"] = machine();
   j["annevoVersion"] = version();
   j["gitCommit"] = gitCommit();
   if (hasSeed_) j["seed"] = seed_;
@@ -70,6 +73,20 @@ void Manifest::write(const std::string& path, const std::string& ended) {
   // rename, only over a regular file or nothing; no temporary left on failure.
   annevo::writeFileAtomically(path, j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n",
                               "the run manifest");
+}
+
+nlohmann::ordered_json Manifest::machine() {
+  nlohmann::ordered_json m;
+  char host[256] = {};
+  m["hostname"] = ::gethostname(host, sizeof host - 1) == 0 ? std::string(host) : std::string();
+  utsname u{};
+  if (::uname(&u) == 0) {
+    m["system"] = std::string(u.sysname) + " " + u.release;
+    m["architecture"] = u.machine;
+  }
+  m["cpus"] = std::thread::hardware_concurrency();
+  m["pid"] = static_cast<long long>(::getpid());
+  return m;
 }
 
 std::string Manifest::version() { return ANNEVO_VERSION; }

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
@@ -46,6 +47,10 @@ class Manifest {
   // when it cannot be written or is not a regular file.
   void write(const std::string& path, const std::string& ended);
 
+  // The machine the run ran on: hostname, system ("Linux 6.1.0"),
+  // architecture, cpus (hardware threads) and the process id, so a
+  // manifest that still says "running" can be told from a killed run.
+  static nlohmann::ordered_json machine();
   static std::string version();    // annevo's version (CMake project version)
   static std::string gitCommit();  // commit of the source tree at configure time
   static std::string utcNow();     // e.g. 2026-12-21T22:00:00Z

@@ -251,7 +251,9 @@ std::string withoutTimes(const std::string& manifest) {
   std::istringstream in(manifest);
   std::string out;
   for (std::string line; std::getline(in, line);)
-    if (line.find("\"start\":") == std::string::npos && line.find("\"end\":") == std::string::npos) out += line + "\n";
+    if (line.find("\"start\":") == std::string::npos && line.find("\"end\":") == std::string::npos &&
+        line.find("\"pid\":") == std::string::npos)  // the process that wrote it
+      out += line + "\n";
   return out;
 }
 

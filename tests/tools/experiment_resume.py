@@ -2,13 +2,15 @@
 """annevo experiment keeps every finished run: killed with SIGKILL at random
 moments and continued with --resume, it writes the bytes of an uninterrupted
 run (the JSON apart from its "timing" objects, which are CPU times; the
-Markdown table exactly). Every third kill point kills the resumed run too and
+Markdown table exactly). SIGINT, SIGTERM and SIGHUP end it with its manifest
+saying "interrupted" and nothing half-written. Every third kill point kills the resumed run too and
 resumes again. A run killed before its first run finished has no file yet and
 is started again from nothing, as a user would.
 
     tests/tools/experiment_resume.py BUILD_DIR [KILL_POINTS]
 
 The kill times are random (seed printed; ANNEVO_KILL_SEED repeats them)."""
+import json
 import os
 import random
 import re
@@ -96,6 +98,40 @@ def main():
         failures += 0 if same else 1
     print(f"experiment_resume: {points} kill points ({kills} kills), {points - failures} identical to the "
           f"uninterrupted run")
+
+    # SIGINT, SIGTERM and SIGHUP end it at once: exit 128 + the signal, the
+    # manifest says "interrupted" (with the machine), nothing but the files
+    # it names is left in its folder, and --resume gives the same bytes.
+    for k, sig in enumerate([signal.SIGINT, signal.SIGTERM, signal.SIGHUP]):
+        folder = os.path.join(work, f"signal{k}")
+        os.mkdir(folder)
+        out, md = os.path.join(folder, "out.json"), os.path.join(folder, "out.md")
+        manifest = os.path.join(folder, "out.manifest.json")
+        at = rng.uniform(length / 4, length * 3 / 4)
+        p = subprocess.Popen(command(out, md), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        time.sleep(at)
+        p.send_signal(sig)
+        _, err = p.communicate()
+        problems = []
+        if p.returncode == 0:
+            print(f"signal point {k}: finished before signal {sig.name} at {at:.2f} s")
+            continue
+        if p.returncode != 128 + sig:
+            problems.append(f"exit {p.returncode}, expected {128 + sig}")
+        record = json.load(open(manifest))
+        if record.get("ended") != "interrupted" or "end" not in record or "hostname" not in record.get("machine", {}):
+            problems.append(f"manifest ended {record.get('ended')!r}, machine {record.get('machine')!r}")
+        if f"interrupted by signal {int(sig)}" not in err:
+            problems.append(f"stderr: {err!r}")
+        left = sorted(set(os.listdir(folder)) - {"out.json", "out.manifest.json"})
+        if left:
+            problems.append(f"left behind: {left}")
+        if os.path.exists(out):
+            r = subprocess.run(command(None, md, "--resume", out), stdout=subprocess.DEVNULL)
+            if r.returncode != 0 or without_timing(open(out).read()) != expected_json or open(md).read() != expected_md:
+                problems.append("--resume did not give the uninterrupted run's bytes")
+        print(f"signal point {k}: {sig.name} at {at:.2f} s: {'; '.join(problems) if problems else 'ok'}")
+        failures += 1 if problems else 0
     if failures == 0:
         subprocess.run(["rm", "-rf", work])
     else:

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -31,6 +32,7 @@
 #include "commands.h"
 #include "distributed/runs.h"
 #include "evo/factory.h"
+#include "interrupt.h"
 #include "manifest.h"
 #include "progress.h"
 #include "tasks/experiment.h"
@@ -127,11 +129,24 @@ class RunManifest {
     manifest_.write(file_, "finished");
     ended_ = true;
   }
+  // From now on SIGINT, SIGTERM and SIGHUP end the process at once
+  // (annevo::cli::InterruptHandler): the manifest says "interrupted", and
+  // stderr says so followed by what `advice` returns then (what was kept,
+  // how to go on).
+  void endOnSignals(std::function<std::string()> advice) {
+    interrupt_.emplace([this, advice = std::move(advice)](int signal) {
+      if (started_ && !ended_) manifest_.write(file_, "interrupted");
+      ended_ = true;
+      std::fprintf(stderr, "%sannevo: interrupted by signal %d%s\n", ::isatty(2) ? "\r\x1b[K" : "", signal,
+                   advice().c_str());
+    });
+  }
 
  private:
   std::string file_;
   annevo::run::Manifest manifest_;
   bool started_ = false, ended_ = false;
+  std::optional<annevo::cli::InterruptHandler> interrupt_;  // last: stops watching first
 };
 
 // --- progress on stderr (annevo::cli::Progress: --progress auto|always|never) ---------
@@ -226,6 +241,10 @@ void benchmark(const BenchmarkCommand& o) {
   }
   manifest.manifest().setSeed(b.setting.seed);
   manifest.start();
+  manifest.endOnSignals([&o]() -> std::string {
+    if (o.jsonOut.empty()) return {};
+    return "; nothing was written to " + o.jsonOut + " (a benchmark writes it at the end)";
+  });
 
   std::vector<tasks::RunResult> results;
   {
@@ -371,6 +390,12 @@ void experiment(const ExperimentCommand& o) {
   for (const tasks::Benchmark& row : rows) seeds.push_back(row.setting.seed);
   manifest->manifest().setSeeds(seeds);
   manifest->start();
+  manifest->endOnSignals([&o, &jsonOut]() -> std::string {
+    if (jsonOut.empty()) return {};
+    if (!std::filesystem::exists(jsonOut)) return "; no run had finished, so " + jsonOut + " was not written";
+    return "; every finished run is in " + jsonOut + ": continue with annevo experiment " + o.file + " --resume " +
+           jsonOut;
+  });
 
   const std::vector<std::string> header = tasks::tableHeader(ex);
   const std::size_t ours = ex.columns.size();
