@@ -131,7 +131,8 @@ class AbstractEvolutionAlgorithm {
   // Writes the whole state: first the algorithm's name, seed, problem, common
   // parameters and parameterText() (checked by loadState), then the base's
   // fields, then the algorithm's own (doSaveState). Allowed at any moment,
-  // also between ask() and tell() and in the middle of an online batch.
+  // also between ask() and tell() and in the middle of an online batch (not
+  // before init(): std::logic_error, as loadState() before init()).
   void saveState(annevo::StateWriter& out) const;
   // Call on an algorithm built like the saved one — same algorithm, problem,
   // parameters and seed — after init() (AlgorithmSetup::make(seed) builds and

@@ -126,6 +126,7 @@ std::string firstMissing(const std::vector<std::string>& a, const std::vector<st
 }  // namespace
 
 void AbstractEvolutionAlgorithm::saveState(annevo::StateWriter& out) const {
+  if (!initialised_) throw std::logic_error(name() + ": saveState() before init()");
   // 1. What the state belongs to.
   out.tag("algorithm");
   out.str(name());
@@ -159,6 +160,7 @@ void AbstractEvolutionAlgorithm::saveState(annevo::StateWriter& out) const {
 }
 
 void AbstractEvolutionAlgorithm::loadState(annevo::StateReader& in) {
+  if (!initialised_) throw std::logic_error(name() + ": loadState() before init()");
   // 1. The same algorithm, seed, problem and parameters.
   in.tag("algorithm");
   std::size_t at = in.position();

@@ -328,6 +328,19 @@ TEST(AlgorithmStateAcrossAlgorithms, AStateOfOneAlgorithmIsRefusedByEveryOther) 
   }
 }
 
+TEST(AlgorithmStateAcrossAlgorithms, SavingOrLoadingBeforeInitIsAProgrammingError) {
+  for (const Case& c : cases()) {
+    const evo::AlgorithmInfo& info = evo::EvolutionAlgorithmFactory::info(c.algorithm);
+    const evo::ParamSet params = annevo::parseParams(info.params, c.params, annevo::ParamOrigin{"t"});
+    const std::unique_ptr<evo::AbstractEvolutionAlgorithm> fresh = info.configure(kProblem, params)(3);
+    const std::string bytes = stateOf(*setupOf(c).make(3));
+    annevo::StateReader in(bytes, "s");
+    EXPECT_THROW(fresh->loadState(in), std::logic_error) << c.label;
+    annevo::StateWriter w;
+    EXPECT_THROW(fresh->saveState(w), std::logic_error) << c.label;
+  }
+}
+
 TEST(AlgorithmStateAcrossAlgorithms, OtherParametersOfTheSameAlgorithmAreNamed) {
   const evo::ParamMap base{{"PopulationSize", "6"}};
   evo::ParamMap other = base;
