@@ -130,7 +130,7 @@ void runOnline(evo::AbstractEvolutionAlgorithm& a, std::size_t count, double& la
 // A network none of the algorithms makes, offered by receive().
 ann::RTNN foreignNet() {
   ann::RTNN net(kProblem.inputs, kProblem.outputs, ann::Activation::Tanh);
-  const int h = net.addHiddenNeuron(ann::Activation::Tanh, 0.0, 4000);
+  const int h = net.addHiddenNeuron(ann::Activation::Tanh, 0.125, 4000);  // a threshold EANT keeps in its genome
   net.addLink(0, h, 0.375);
   net.addLink(1, h, -0.625);
   net.addLink(h, 3, 0.8125);
