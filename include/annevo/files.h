@@ -121,9 +121,16 @@ class StreamedOutput {
   StreamedOutput(const StreamedOutput&) = delete;
   StreamedOutput& operator=(const StreamedOutput&) = delete;
 
-  // Checks and opens (creates or truncates) `path`.
-  void open(const std::string& path, const std::string& what = {});
+  // Checks and opens (creates or truncates) `path`; with `keep`, an
+  // existing file keeps its bytes and writing continues at its end (a run
+  // continued from a checkpoint).
+  void open(const std::string& path, const std::string& what = {}, bool keep = false);
   bool isOpen() const { return fd_ >= 0; }
+  // Bytes in the file once what is buffered is written.
+  std::uint64_t size();
+  // Cuts the file back to `length` bytes (its length at a checkpoint) and
+  // writes on from there; UserError naming the file when it is shorter.
+  void truncate(std::uint64_t length);
   std::ostream& stream();
   // Writes what is buffered; UserError with the reason when a write failed.
   void flush();

@@ -43,6 +43,7 @@
 #include "ann/nn_io.h"
 #include "ann/rtnn.h"
 #include "annevo/params.h"
+#include "annevo/state_io.h"
 #include "sim/robot.h"
 #include "sim/types.h"
 
@@ -117,6 +118,11 @@ class AnnDriver {
   std::pair<double, double> mapOutputs(double out0, double out1, double maxSpeed) const;
   // One tick: steps 1-3, sets the robot's wheel speeds and returns them.
   std::pair<double, double> tick(sim::Robot& robot);
+
+  // Checkpoints: the neuron states of the network set last (restored after
+  // setNetwork() with the same network; UserError for states of another size).
+  void saveState(annevo::StateWriter& out) const;
+  void loadState(annevo::StateReader& in);
 
  private:
   DriverConfig config_;

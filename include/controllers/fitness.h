@@ -26,6 +26,7 @@
 
 #include "annevo/error.h"
 #include "annevo/params.h"
+#include "annevo/state_io.h"
 #include "sim/game_manager.h"
 #include "sim/types.h"
 
@@ -54,6 +55,24 @@ class FitnessFunction {
   virtual double score() const = 0;
   // The largest score possible (evo::Problem::maxFitness); infinity if unbounded.
   virtual double maxScore() const { return std::numeric_limits<double>::infinity(); }
+  // Checkpoints (docs/checkpoints.md): the accumulators of the evaluation in
+  // progress. The defaults refuse, so a run whose fitness function does not
+  // say how to save itself is not checkpointed wrongly.
+  virtual void saveState(annevo::StateWriter& out) const {
+    (void)out;
+    refuse();
+  }
+  virtual void loadState(annevo::StateReader& in) {
+    (void)in;
+    refuse();
+  }
+
+ private:
+  [[noreturn]] static void refuse() {
+    throw annevo::UserError(
+        "this fitness function cannot be checkpointed: it has no saveState()/loadState() (docs/checkpoints.md); "
+        "expected --checkpoint-every 0 for a run with it");
+  }
 };
 
 // Fitness functions by name, one registry per world.
@@ -74,6 +93,9 @@ class FitnessRegistry : public sim::GMComponent {
 
   FitnessRegistry() : GMComponent(kName) {}
   void ProcessMessage(const sim::Message&) override {}
+  // Its entries are made by StartPlugin again when a world is rebuilt.
+  void saveState(annevo::StateWriter& out) const override { out.tag("fitness-registry"); }
+  void loadState(annevo::StateReader& in) override { in.tag("fitness-registry"); }
 
   // The registry of a world, or nullptr when libann.so was not started in it.
   static FitnessRegistry* of(const sim::GameManager& gm) {
@@ -116,6 +138,16 @@ class FitnessRegistry : public sim::GMComponent {
 };
 // --- the shipped fitness functions (src/controllers/fitness.cpp) -------------------
 
+// The state of a fitness averaged over the ticks of an evaluation.
+inline void saveMean(annevo::StateWriter& out, double sum, long long ticks) {
+  out.f64(sum);
+  out.i64(ticks);
+}
+inline void loadMean(annevo::StateReader& in, double& sum, long long& ticks) {
+  sum = in.f64();
+  ticks = in.i64();
+}
+
 // Obstacle avoidance, Floreano & Mondada 1994 ("Automatic creation of an
 // autonomous agent: genetic evolution of a neural-network driven robot"):
 //   Phi = V (1 - sqrt(dv)) (1 - i), averaged over the ticks of the evaluation,
@@ -129,6 +161,8 @@ class ObstacleAvoidanceFitness : public FitnessFunction {
   double score() const override { return ticks_ ? sum_ / static_cast<double>(ticks_) : 0.0; }
   double maxScore() const override { return 1.0; }
   static double tickScore(const FitnessInput& in);
+  void saveState(annevo::StateWriter& out) const override { saveMean(out, sum_, ticks_); }
+  void loadState(annevo::StateReader& in) override { loadMean(in, sum_, ticks_); }
 
  private:
   double sum_ = 0.0;
@@ -153,6 +187,14 @@ class FoodGatheringFitness : public FitnessFunction {
   }
   double score() const override { return static_cast<double>(food_) + weight_ * motion_.score(); }
   long long food() const { return food_; }
+  void saveState(annevo::StateWriter& out) const override {
+    out.i64(food_);
+    motion_.saveState(out);
+  }
+  void loadState(annevo::StateReader& in) override {
+    food_ = in.i64();
+    motion_.loadState(in);
+  }
 
  private:
   double weight_;
@@ -182,6 +224,8 @@ class WallFollowingFitness : public FitnessFunction {
   double score() const override { return ticks_ ? sum_ / static_cast<double>(ticks_) : 0.0; }
   double maxScore() const override { return 1.0; }
   double tickScore(const FitnessInput& in) const;
+  void saveState(annevo::StateWriter& out) const override { saveMean(out, sum_, ticks_); }
+  void loadState(annevo::StateReader& in) override { loadMean(in, sum_, ticks_); }
 
  private:
   Config c_;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "ann/rtnn.h"
+#include "annevo/state_io.h"
 
 namespace controllers {
 
@@ -63,6 +64,9 @@ class Reassembler {
   // `heard` this tick (a gap drops their messages).
   void endTick(const std::vector<std::string>& heard);
   std::uint64_t dropped() const { return dropped_; }
+  // Checkpoints: the messages being put together and the drop counter.
+  void saveState(annevo::StateWriter& out) const;
+  void loadState(annevo::StateReader& in);
 
  private:
   struct Partial {

@@ -182,6 +182,8 @@ class AnnDriverController : public sim::ControllerComponentBase {
  public:
   void initialize() override;
   void ProcessMessage(const sim::Message& message) override;
+  void saveState(annevo::StateWriter& out) const override;  // the driver's neuron states
+  void loadState(annevo::StateReader& in) override;
   const AnnDriver& driver() const { return *driver_; }
 
  private:

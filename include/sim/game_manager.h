@@ -11,11 +11,17 @@
 #include <string>
 #include <vector>
 
+#include "annevo/error.h"
 #include "annevo/params.h"
 #include "annevo/rng.h"
 #include "sim/message.h"
 #include "sim/robot.h"
 #include "sim/types.h"
+
+namespace annevo {
+class StateWriter;
+class StateReader;
+}  // namespace annevo
 
 namespace sim {
 
@@ -34,8 +40,34 @@ class GMComponent {
   const std::string& name() const { return name_; }
   virtual void ProcessMessage(const Message& message) = 0;
 
+  // Checkpoints (docs/checkpoints.md). Between two ticks the host saves every
+  // component's state with saveState(); a resume builds the world afresh
+  // from the scenario (the constructor and, for controllers, initialize()
+  // run again, with GameManager::resuming() true) and hands each component
+  // its bytes in loadState(), which reads back exactly what saveState()
+  // wrote (annevo/state_io.h; a tag first is a good habit). Save what
+  // changes from tick to tick: counters, accumulators, generators
+  // (StateWriter::rng), object ids, the byte length of an output file (and
+  // truncate it to that length on load). A component without state
+  // overrides both with empty bodies. The defaults refuse, so a run with a
+  // component that does not say how to save itself stops with "component X
+  // cannot be checkpointed" instead of resuming wrongly.
+  virtual void saveState(annevo::StateWriter& out) const {
+    (void)out;
+    refuseCheckpoint();
+  }
+  virtual void loadState(annevo::StateReader& in) {
+    (void)in;
+    refuseCheckpoint();
+  }
+
  protected:
   void setName(std::string newName) { name_ = std::move(newName); }
+  [[noreturn]] void refuseCheckpoint() const {
+    throw annevo::UserError("component '" + name_ +
+                            "' cannot be checkpointed: it has no saveState()/loadState() (docs/checkpoints.md); "
+                            "expected --checkpoint-every 0 for a run with it");
+  }
 
  private:
   std::string name_;
@@ -148,6 +180,11 @@ class GameManager {
   virtual const std::string& outputDir() const = 0;
   virtual std::uint64_t seed() const = 0;
   virtual annevo::Rng componentRng(const std::string& componentName) const = 0;
+  // True while the world is being built again to continue from a checkpoint
+  // (docs/checkpoints.md): components open their output files without
+  // truncating them and write no headers; loadState() then cuts each file
+  // back to the length it had at the checkpoint.
+  virtual bool resuming() const { return false; }
 
   // A file the run read (e.g. a controller's .dot network; role "network"):
   // the host lists it with its SHA-256 in OUTPUT/manifest.json. Hosts without

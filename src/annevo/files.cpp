@@ -384,7 +384,7 @@ StreamedOutput::~StreamedOutput() {
   }
 }
 
-void StreamedOutput::open(const std::string& path, const std::string& what) {
+void StreamedOutput::open(const std::string& path, const std::string& what, bool keep) {
   close();
   const std::string target = checkOutputFile(path, what);
   // No O_TRUNC: the file is checked (fstat) before it is changed.
@@ -398,7 +398,7 @@ void StreamedOutput::open(const std::string& path, const std::string& what) {
     ::close(fd);
     throw UserError(labelled(what, "is not a regular file; expected a regular file or a new file name"), path);
   }
-  if (::ftruncate(fd, 0) != 0 || ::fcntl(fd, F_SETFL, 0) != 0) {
+  if ((keep ? ::lseek(fd, 0, SEEK_END) < 0 : ::ftruncate(fd, 0) != 0) || ::fcntl(fd, F_SETFL, 0) != 0) {
     const int err = errno;
     ::close(fd);
     throw UserError(labelled(what, "cannot write: " + reason(err)), path);
@@ -411,6 +411,25 @@ void StreamedOutput::open(const std::string& path, const std::string& what) {
 }
 
 std::ostream& StreamedOutput::stream() { return *stream_; }
+
+std::uint64_t StreamedOutput::size() {
+  flush();
+  struct stat st {};
+  if (fd_ < 0 || ::fstat(fd_, &st) != 0) throw UserError(labelled(what_, "cannot read its length"), path_);
+  return static_cast<std::uint64_t>(st.st_size);
+}
+
+void StreamedOutput::truncate(std::uint64_t length) {
+  const std::uint64_t now = size();
+  if (now < length)
+    throw UserError(labelled(what_, "has " + std::to_string(now) + " bytes, fewer than the " + std::to_string(length) +
+                                        " it had at the checkpoint; expected the file the run wrote"),
+                    path_);
+  if (::ftruncate(fd_, static_cast<off_t>(length)) != 0 || ::lseek(fd_, static_cast<off_t>(length), SEEK_SET) < 0) {
+    const int err = errno;
+    throw UserError(labelled(what_, "cannot write: " + reason(err)), path_);
+  }
+}
 
 void StreamedOutput::flush() {
   if (fd_ < 0) return;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "annevo/state_io.h"
 #include "controllers/robot_controller.h"
 #include "sim/controller.h"
 
@@ -85,6 +86,30 @@ void GlobalFoodController::placeAll() {
   for (sim::ObjectId id : food_) gm_.removeObject(id);
   food_.clear();
   for (int i = 0; i < config_.count; ++i) food_.push_back(placeOne());
+}
+
+void GlobalFoodController::saveState(annevo::StateWriter& out) const {
+  out.tag("food");
+  out.rng(rng_);
+  out.count(food_.size());
+  for (sim::ObjectId id : food_) out.i64(id);
+  out.i64(eaten_);
+  out.i64(crowded_);
+}
+
+void GlobalFoodController::loadState(annevo::StateReader& in) {
+  in.tag("food");
+  in.rng(rng_);
+  const std::size_t n = in.count(1000);
+  food_.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t at = in.position();
+    const sim::ObjectId id = in.i64();
+    if (!gm_.hasObject(id)) in.failAt(at, "the id of a food object in the world", std::to_string(id));
+    food_.push_back(id);
+  }
+  eaten_ = in.i64();
+  crowded_ = in.i64();
 }
 
 void GlobalFoodController::ProcessMessage(const sim::Message& message) {

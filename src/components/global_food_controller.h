@@ -42,6 +42,10 @@ class GlobalFoodController : public sim::GMComponent {
   GlobalFoodController(sim::GameManager& gm, FoodConfig config);
 
   void ProcessMessage(const sim::Message& message) override;
+  // Checkpoints: the generator, the food's object ids and the counters (the
+  // objects themselves are the world's).
+  void saveState(annevo::StateWriter& out) const override;
+  void loadState(annevo::StateReader& in) override;
 
   const FoodConfig& config() const { return config_; }
   const std::vector<sim::ObjectId>& food() const { return food_; }

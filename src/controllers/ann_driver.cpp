@@ -248,4 +248,22 @@ std::pair<double, double> AnnDriver::tick(sim::Robot& robot) {
   return speeds;
 }
 
+void AnnDriver::saveState(annevo::StateWriter& out) const {
+  out.tag("driver");
+  for (const std::vector<double>* v : {&state_.current, &state_.next}) {
+    out.count(v->size());
+    for (double x : *v) out.f64(x);
+  }
+}
+
+void AnnDriver::loadState(annevo::StateReader& in) {
+  in.tag("driver");
+  for (std::vector<double>* v : {&state_.current, &state_.next}) {
+    const std::size_t at = in.position();
+    const std::size_t n = in.count(v->size());
+    if (n != v->size()) in.failAt(at, std::to_string(v->size()) + " neuron states", std::to_string(n));
+    for (double& x : *v) x = in.f64();
+  }
+}
+
 }  // namespace controllers

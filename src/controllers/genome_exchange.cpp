@@ -216,4 +216,40 @@ void Reassembler::endTick(const std::vector<std::string>& heard) {
   }
 }
 
+void Reassembler::saveState(annevo::StateWriter& out) const {
+  out.tag("reassembler");
+  out.count(partial_.size());
+  for (const auto& [sender, p] : partial_) {
+    out.str(sender);
+    for (std::uint8_t b : {p.count, p.next, p.sequence, p.sender}) out.u64(b);
+    out.u64(p.crc);
+    out.str(std::string_view(reinterpret_cast<const char*>(p.bytes.data()), p.bytes.size()));
+  }
+  out.u64(dropped_);
+}
+
+void Reassembler::loadState(annevo::StateReader& in) {
+  in.tag("reassembler");
+  partial_.clear();
+  const std::size_t n = in.count(1u << 16);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string sender = in.str();
+    Partial p;
+    for (std::uint8_t* b : {&p.count, &p.next, &p.sequence, &p.sender}) {
+      const std::size_t at = in.position();
+      const std::uint64_t v = in.u64();
+      if (v > 255) in.failAt(at, "a byte (0-255) of a partly received network", std::to_string(v));
+      *b = static_cast<std::uint8_t>(v);
+    }
+    const std::size_t at = in.position();
+    const std::uint64_t crc = in.u64();
+    if (crc > 0xffff) in.failAt(at, "a CRC-16 (0-65535)", std::to_string(crc));
+    p.crc = static_cast<std::uint16_t>(crc);
+    const std::string bytes = in.str();
+    p.bytes.assign(bytes.begin(), bytes.end());
+    partial_[sender] = std::move(p);
+  }
+  dropped_ = in.u64();
+}
+
 }  // namespace controllers

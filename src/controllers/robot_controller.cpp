@@ -12,6 +12,7 @@
 #include "ann/nn_io.h"
 #include "annevo/csv.h"
 #include "annevo/number_text.h"
+#include "annevo/state_io.h"
 #include "evo/factory.h"
 
 namespace fs = std::filesystem;
@@ -219,11 +220,14 @@ void RobotController::openLogs() {
   if (!c.output.empty()) {
     try {
       annevo::createOutputFolder(c.output, "the log folder");
-      evalLog_.open(c.output + "/evaluations.csv", "the evaluation log");
-      genLog_.open(c.output + "/generations.csv", "the generation log");
+      // Resuming, the logs keep their rows (loadState cuts them back to the checkpoint's).
+      const bool keep = gameManager().resuming();
+      evalLog_.open(c.output + "/evaluations.csv", "the evaluation log", keep);
+      genLog_.open(c.output + "/generations.csv", "the generation log", keep);
     } catch (const annevo::UserError& e) {
       throw paramError("output", "a writable folder whose parent exists (" + std::string(e.what()) + ")", c.output);
     }
+    if (gameManager().resuming()) return;
     // The headers are on disk before the first row: a killed run leaves files a CSV reader takes.
     evalLog_.stream() << "robot,evaluation,generation,phase,fitness,neurons,links,time\n";
     genLog_.stream() << "robot,generation,evaluations,best,mean,median,bestSoFar,time\n";
@@ -262,12 +266,13 @@ namespace {
 
 // The run's migrations.csv, one per file for all controllers of the process
 // (the controllers of one run share the run folder).
-std::shared_ptr<annevo::StreamedOutput> migrationLog(const std::string& path) {
+// Resuming (`keep`), an existing file keeps its rows and gets no header.
+std::shared_ptr<annevo::StreamedOutput> migrationLog(const std::string& path, bool keep) {
   static std::map<std::string, std::weak_ptr<annevo::StreamedOutput>> logs;
   if (std::shared_ptr<annevo::StreamedOutput> open = logs[path].lock()) return open;
   auto log = std::make_shared<annevo::StreamedOutput>();
-  log->open(path, "the migration log");
-  log->stream() << "time,sender,receiver,distance,senderFitness,taken\n";
+  log->open(path, "the migration log", keep);
+  if (!keep) log->stream() << "time,sender,receiver,distance,senderFitness,taken\n";
   log->flush();
   logs[path] = log;
   return log;
@@ -300,7 +305,7 @@ void RobotController::initExchange() {
                      "true");
   if (!outputDir().empty()) {
     try {
-      migrations_ = migrationLog(outputDir() + "/migrations.csv");
+      migrations_ = migrationLog(outputDir() + "/migrations.csv", gameManager().resuming());
     } catch (const annevo::UserError& e) {
       throw paramError("exchange", "a writable run folder for migrations.csv (" + std::string(e.what()) + ")", "true");
     }
@@ -530,6 +535,16 @@ void AnnDriverController::initialize() {
 
 void AnnDriverController::ProcessMessage(const sim::Message& message) {
   if (message.type == sim::MessageType::Tick) driver_->tick(robot());
+}
+
+void AnnDriverController::saveState(annevo::StateWriter& out) const {
+  out.tag("ann-driver");
+  driver_->saveState(out);
+}
+
+void AnnDriverController::loadState(annevo::StateReader& in) {
+  in.tag("ann-driver");
+  driver_->loadState(in);
 }
 
 }  // namespace controllers

@@ -37,6 +37,54 @@ RangeAndBearing::RangeAndBearing(const SensorSpec& spec, const RobotModel& model
   values_.assign(static_cast<std::size_t>(s.getInt("sectors")), 0.0);
 }
 
+namespace {
+
+void writeBytes(annevo::StateWriter& out, const std::vector<std::uint8_t>& bytes) {
+  out.str(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+}
+
+// `expected` bytes, or (0) at most kMaxBytes.
+std::vector<std::uint8_t> readBytes(annevo::StateReader& in, std::size_t expected) {
+  const std::size_t at = in.position();
+  const std::string text = in.str();
+  if (expected ? text.size() != expected : text.size() > static_cast<std::size_t>(kMaxBytes))
+    in.failAt(at,
+              (expected ? std::to_string(expected) : "at most " + std::to_string(kMaxBytes)) +
+                  " bytes of a range-and-bearing payload",
+              std::to_string(text.size()));
+  return {text.begin(), text.end()};
+}
+
+}  // namespace
+
+void RangeAndBearing::saveState(annevo::StateWriter& out) const {
+  SensorImpl::saveState(out);
+  writeBytes(out, data_);
+  out.boolean(sending_);
+  out.count(packets_.size());
+  for (const RabPacket& p : packets_) {
+    out.str(p.sender);
+    out.f64(p.range);
+    out.f64(p.bearing);
+    writeBytes(out, p.data);
+  }
+}
+
+void RangeAndBearing::loadState(annevo::StateReader& in) {
+  SensorImpl::loadState(in);
+  data_ = readBytes(in, bytes_);
+  sending_ = in.boolean();
+  const std::size_t n = in.count(kMaxRobots);
+  packets_.assign(n, {});
+  for (RabPacket& p : packets_) {
+    p.sender = in.str();
+    p.range = in.f64();
+    p.bearing = in.f64();
+    p.data = readBytes(in, 0);
+  }
+  links_.clear();
+}
+
 bool RangeAndBearing::setData(std::span<const std::uint8_t> data) {
   if (data.size() > bytes_) return false;
   std::fill(data_.begin(), data_.end(), 0);

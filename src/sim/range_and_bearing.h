@@ -32,6 +32,9 @@ class RangeAndBearing : public SensorImpl {
   std::span<const RabPacket> packets() const override { return packets_; }
   void appendRays(std::vector<SensorRay>& rays) const override;
 
+  void saveState(annevo::StateWriter& out) const override;
+  void loadState(annevo::StateReader& in) override;
+
   std::size_t payloadBytes() const { return bytes_; }
   bool setData(std::span<const std::uint8_t> data);
 

@@ -307,6 +307,66 @@ void RobotBody::appendDrawItems(std::vector<DrawItem>& items) const {
   items.push_back(front);
 }
 
+void RobotBody::saveState(annevo::StateWriter& out) const {
+  out.tag("robot");
+  out.str(name_);
+  for (dBodyID b : {chassis_, wheelL_, wheelR_}) writeBody(out, b);
+  out.f64(targetLeft_);
+  out.f64(targetRight_);
+  out.f64(clock_);
+  out.count(sensors_.size());
+  for (const auto& s : sensors_) s->saveState(out);
+}
+
+void RobotBody::loadState(annevo::StateReader& in) {
+  in.tag("robot");
+  std::size_t at = in.position();
+  if (const std::string name = in.str(); name != name_) in.failAt(at, "robot '" + name_ + "'", "'" + name + "'");
+  releaseConnectors();
+  for (dBodyID b : {chassis_, wheelL_, wheelR_}) readBody(in, b);
+  targetLeft_ = in.f64();
+  targetRight_ = in.f64();
+  clock_ = in.f64();
+  at = in.position();
+  const std::size_t n = in.count(1u << 10);
+  if (n != sensors_.size())
+    in.failAt(at, std::to_string(sensors_.size()) + " sensors of robot '" + name_ + "'", std::to_string(n));
+  for (auto& s : sensors_) s->loadState(in);
+}
+
+// Per connector: the partner's name ("" for none) and connector.
+void RobotBody::saveLinks(annevo::StateWriter& out) const {
+  out.count(links_.size());
+  for (const Link& l : links_) {
+    out.str(l.partner ? l.partner->name() : std::string());
+    out.u64(l.partnerConnector);
+  }
+}
+
+void RobotBody::restoreLinks(annevo::StateReader& in) {
+  std::size_t at = in.position();
+  const std::size_t n = in.count(1u << 10);
+  if (n != links_.size())
+    in.failAt(at, std::to_string(links_.size()) + " connectors of robot '" + name_ + "'", std::to_string(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    at = in.position();
+    const std::string partnerName = in.str();
+    const std::uint64_t j = in.u64();
+    if (partnerName.empty() || links_[i].partner) continue;  // free, or linked from the partner's side
+    RobotBody* partner = nullptr;
+    for (const auto& peer : *peers_)
+      if (peer->name() == partnerName && peer.get() != this) partner = peer.get();
+    if (!partner || j >= partner->links_.size() || partner->links_[j].partner)
+      in.failAt(at, "a free connector of another robot", partnerName + ":" + std::to_string(j));
+    // A fixed joint holding the two chassis as they are now (the saved poses).
+    dJointID joint = dJointCreateFixed(world_.world(), nullptr);
+    dJointAttach(joint, chassis_, partner->chassis_);
+    dJointSetFixed(joint);
+    links_[i] = {partner, static_cast<std::size_t>(j), joint};
+    partner->links_[j] = {this, i, joint};
+  }
+}
+
 void RobotBody::appendRays(std::vector<SensorRay>& rays) const {
   for (const auto& s : sensors_) s->appendRays(rays);
 }

@@ -63,6 +63,9 @@ class SensorImpl : public Sensor {
   virtual void update(PhysicsWorld& world, const RobotBody& robot, annevo::Rng& rng, std::uint64_t tick) = 0;
   virtual void appendRays(std::vector<SensorRay>&) const {}
   bool recordRays = false;
+  // Checkpoints: the latest values and their stamp (sensors.cpp).
+  virtual void saveState(annevo::StateWriter& out) const;
+  virtual void loadState(annevo::StateReader& in);
 
  protected:
   std::string name_, kind_;
@@ -115,6 +118,14 @@ class RobotBody : public Robot {
   void appendRays(std::vector<SensorRay>& rays) const;
   void setRecordRays(bool on);
   PhysicsWorld& world() const { return world_; }
+
+  // Checkpoints (docs/checkpoints.md): the bodies, wheel targets, clock and
+  // sensors. Docking links are saved as partner names and restored by
+  // restoreLinks() once every robot of the scene is in place.
+  void saveState(annevo::StateWriter& out) const;
+  void loadState(annevo::StateReader& in);
+  void restoreLinks(annevo::StateReader& in);
+  void saveLinks(annevo::StateWriter& out) const;
 
  private:
   struct Link {

@@ -118,6 +118,27 @@ void Scene::advance(double dt, std::uint64_t newTick) {
   world_->dropRayIndex();
 }
 
+void Scene::saveState(annevo::StateWriter& out) const {
+  out.tag("scene");
+  out.rng(noise_);
+  world_->saveState(out);
+  out.count(bodies_.size());
+  for (const auto& r : bodies_) r->saveState(out);
+  for (const auto& r : bodies_) r->saveLinks(out);
+}
+
+void Scene::loadState(annevo::StateReader& in) {
+  in.tag("scene");
+  in.rng(noise_);
+  world_->loadState(in);
+  const std::size_t at = in.position();
+  const std::size_t n = in.count(kMaxRobots);
+  if (n != bodies_.size())
+    in.failAt(at, std::to_string(bodies_.size()) + " robots (the scenario's)", std::to_string(n));
+  for (auto& r : bodies_) r->loadState(in);
+  for (auto& r : bodies_) r->restoreLinks(in);
+}
+
 void Scene::recordRays(bool on) {
   recordRays_ = on;
   for (auto& r : bodies_) r->setRecordRays(on);

@@ -45,6 +45,11 @@ class Scene {
   // One physics tick of length dt; the sensors then read at `newTick`.
   void advance(double dt, std::uint64_t newTick);
 
+  // Checkpoints (docs/checkpoints.md): the noise generator, the world, every
+  // robot. load expects the robots of a scene built from the same scenario.
+  void saveState(annevo::StateWriter& out) const;
+  void loadState(annevo::StateReader& in);
+
   void recordRays(bool on);
   // Hash of every robot's chassis position and orientation (bit patterns).
   std::uint64_t stateHash() const;

@@ -6,6 +6,8 @@
 #include <string>
 #include <string_view>
 
+#include "annevo/state_io.h"
+
 namespace sim::detail {
 
 namespace {
@@ -50,6 +52,9 @@ class ScriptedController : public ControllerComponentBase {
     }
     if (steps_.empty()) throw paramError("sequence", expected, text);
   }
+  // Its parameters are all it keeps (the robot holds the rest).
+  void saveState(annevo::StateWriter& out) const override { out.tag("scripted"); }
+  void loadState(annevo::StateReader& in) override { in.tag("scripted"); }
   void ProcessMessage(const Message& m) override {
     if (m.type != MessageType::Tick) return;
     if (dockAfter_ >= 0 && m.time + 1e-12 >= dockAfter_)

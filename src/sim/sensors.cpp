@@ -171,6 +171,10 @@ class LinearCamera : public RaySensor {
     values_.assign(3 * rays_.size(), 0.0);
   }
   std::span<const Color> pixels() const override { return pixels_; }
+  void loadState(annevo::StateReader& in) override {
+    SensorImpl::loadState(in);
+    for (std::size_t i = 0; i < pixels_.size(); ++i) pixels_[i] = {values_[3 * i], values_[3 * i + 1], values_[3 * i + 2]};
+  }
   ValueRange range() const override { return {0.0, 1.0}; }
   void update(PhysicsWorld& world, const RobotBody& robot, annevo::Rng& rng, std::uint64_t tick) override {
     if (tick % every_ != 0) return;
@@ -228,6 +232,26 @@ class GroundSensors : public SensorImpl {
 };
 
 }  // namespace
+
+void SensorImpl::saveState(annevo::StateWriter& out) const {
+  out.tag("sensor");
+  out.str(name_);
+  out.f64(stamp_);
+  out.count(values_.size());
+  for (double v : values_) out.f64(v);
+}
+
+void SensorImpl::loadState(annevo::StateReader& in) {
+  in.tag("sensor");
+  std::size_t at = in.position();
+  if (const std::string name = in.str(); name != name_) in.failAt(at, "sensor '" + name_ + "'", "'" + name + "'");
+  stamp_ = in.f64();
+  at = in.position();
+  const std::size_t n = in.count(1u << 24);
+  if (n != values_.size())
+    in.failAt(at, std::to_string(values_.size()) + " values of sensor '" + name_ + "'", std::to_string(n));
+  for (double& v : values_) v = in.f64();
+}
 
 std::unique_ptr<SensorImpl> makeSensor(const SensorSpec& spec, const RobotModel& model, const std::string& file) {
   if (spec.type == "infrared") return std::make_unique<InfraredRing>(spec, model, file);

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "annevo/error.h"
+#include "annevo/state_io.h"
 #include "message_bus.h"
 #include "plugin_host.h"
 #include "scene.h"
@@ -43,6 +44,14 @@ struct Simulation::Impl : GameManager {
 
   std::uint64_t tickCount = 0;
   bool started = false, finished = false, stop = false;
+  // Checkpoints: the world was built (the constructor returned); after
+  // that, an added or removed robot or component, or a loaded scene, makes
+  // the scene differ from the scenario's and the run unfit for checkpoints.
+  bool built = false;
+  std::string sceneChange;  // what changed first ("" = nothing)
+  void noteChange(const std::string& what) {
+    if (built && sceneChange.empty()) sceneChange = what;
+  }
 
   Impl(const Scenario& s, RunOptions o);
   ~Impl() override;
@@ -52,10 +61,12 @@ struct Simulation::Impl : GameManager {
     assert(component);
     if (findComponent(component->name()))
       throw annevo::UserError("a component named '" + component->name() + "' exists already; expected unique names");
+    noteChange("component '" + component->name() + "' was added");
     components.push_back(std::move(component));
     return *components.back();
   }
   void removeComponent(const std::string& name) override {
+    noteChange("component '" + name + "' was removed");
     bus.later([this, name] { eraseComponent(name); });
   }
   GMComponent* findComponent(const std::string& name) const override {
@@ -102,6 +113,7 @@ struct Simulation::Impl : GameManager {
   }
   const std::string& outputDir() const override { return options.outputDir; }
   std::uint64_t seed() const override { return runSeed; }
+  bool resuming() const override { return options.resuming; }
   annevo::Rng componentRng(const std::string& name) const override {
     return annevo::Rng(annevo::deriveSeed(runSeed, {nameHash("component"), nameHash(name)}));
   }
@@ -154,6 +166,7 @@ struct Simulation::Impl : GameManager {
   }
 
   Robot& addRobot(const RobotSpec& spec) {
+    noteChange("robot '" + spec.name + "' was added");
     Robot& robot = scene.addRobot(spec, scenario.file, tickCount);
     if (started) sendMessage(event(MessageType::RobotAdded, spec.name));
     return robot;
@@ -161,6 +174,7 @@ struct Simulation::Impl : GameManager {
   void eraseRobot(const std::string& nameRef) {
     // A copy: callers may pass the robot's own name, freed with the robot below.
     const std::string name = nameRef;
+    noteChange("robot '" + name + "' was removed");
     for (auto* c : controllersOf(name)) eraseComponent(c->controllerName());
     if (scene.eraseRobot(name) && started) sendMessage(event(MessageType::RobotRemoved, name));
   }
@@ -181,6 +195,7 @@ struct Simulation::Impl : GameManager {
     for (const auto& c : scenario.controllers) addController(c);
   }
   void loadScene(const Scenario& next) {
+    noteChange("scene " + next.file + " was loaded");
     const double dt = scenario.world.timeStep;
     clearScene();
     scenario = next;
@@ -204,6 +219,7 @@ struct Simulation::Impl : GameManager {
 
 ControllerComponentBase& Simulation::Impl::addController(const ControllerSpec& spec) {
   const std::string& file = scenario.file;
+  noteChange("controller '" + spec.name + "' was added");
   Robot* robot = findRobot(spec.robotToControl);
   if (!robot)
     throw annevo::UserError(
@@ -267,6 +283,8 @@ class ArenaImpl : public SimulationArenaComponent {
  public:
   explicit ArenaImpl(Simulation::Impl& sim) : sim_(sim) {}
   void ProcessMessage(const Message&) override {}
+  void saveState(annevo::StateWriter& out) const override { out.tag("arena"); }  // the scene is saved by the host
+  void loadState(annevo::StateReader& in) override { in.tag("arena"); }
   std::vector<Robot*> robots() const override { return sim_.robots(); }
   Robot& addRobot(const RobotSpec& spec) override { return sim_.addRobot(spec); }
   void removeRobot(const std::string& name) override {
@@ -311,6 +329,7 @@ Simulation::Impl::Impl(const Scenario& s, RunOptions o)
       "Scripted", ControllerType{detail::makeScriptedController, "constant wheel speeds or a timed sequence (built in)",
                                  detail::scriptedControllerSpecs()});
   buildScene();
+  built = true;
 }
 
 Simulation::Impl::~Impl() {
@@ -338,6 +357,55 @@ void Simulation::finish() {
   impl_->finished = true;
   impl_->sendMessage(impl_->event(MessageType::Stop));
 }
+std::string Simulation::saveState() const {
+  const Impl& s = *impl_;
+  if (!s.sceneChange.empty())
+    throw annevo::UserError("this run cannot be checkpointed: " + s.sceneChange +
+                                " during the run, so the scene is no longer the scenario's (docs/checkpoints.md); "
+                                "expected --checkpoint-every 0",
+                            s.scenario.file);
+  assert(!s.bus.delivering());
+  annevo::StateWriter out;
+  out.tag("simulation");
+  out.u64(s.tickCount);
+  out.boolean(s.started);
+  out.boolean(s.stop);
+  s.scene.saveState(out);
+  out.count(s.components.size());
+  for (const auto& c : s.components) {
+    out.str(c->name());
+    if (auto* controller = dynamic_cast<ControllerComponentBase*>(c.get())) out.rng(controller->rng());
+    c->saveState(out);
+  }
+  out.tag("end");
+  return out.bytes();
+}
+
+void Simulation::loadState(std::string_view bytes, const std::string& source) {
+  Impl& s = *impl_;
+  detail::ensureOdeThread();
+  const detail::OdeFileScope odeScope(s.scenario.file);
+  annevo::StateReader in(bytes, source);
+  in.tag("simulation");
+  s.tickCount = in.u64();
+  s.started = in.boolean();
+  s.stop = in.boolean();
+  s.scene.loadState(in);
+  std::size_t at = in.position();
+  const std::size_t n = in.count(1u << 20);
+  if (n != s.components.size())
+    in.failAt(at, std::to_string(s.components.size()) + " components (those the scenario builds)", std::to_string(n));
+  for (const auto& c : s.components) {
+    at = in.position();
+    if (const std::string name = in.str(); name != c->name())
+      in.failAt(at, "component '" + c->name() + "' (the scenario's order)", "'" + name + "'");
+    if (auto* controller = dynamic_cast<ControllerComponentBase*>(c.get())) in.rng(controller->rng());
+    c->loadState(in);
+  }
+  in.tag("end");
+  in.expectEnd();
+}
+
 GameManager& Simulation::gameManager() { return *impl_; }
 std::vector<std::pair<std::string, std::string>> Simulation::inputFiles() const { return impl_->inputFiles; }
 SimulationArenaComponent& Simulation::arena() { return impl_->arena(); }

@@ -19,6 +19,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "sim/arena.h"
@@ -31,6 +32,7 @@ namespace sim {
 struct RunOptions {
   std::string outputDir;               // handed to plugins; created by the caller
   std::optional<std::uint64_t> seed;   // overrides <World seed>
+  bool resuming = false;               // built to continue from a checkpoint (GameManager::resuming)
 };
 
 // A body to draw (renderer input), in world coordinates.
@@ -82,6 +84,18 @@ class Simulation {
   // Hash of every robot's chassis position and orientation (bit patterns), in
   // robot order: the determinism check (STYLE.md 4).
   std::uint64_t stateHash() const;
+
+  // Checkpoints (docs/checkpoints.md): the whole state between two ticks as
+  // bytes: the clock, the scene (ODE bodies, robots, sensors, objects, the
+  // noise generator and ODE's random state) and every component's
+  // saveState(), each controller's own generator first. UserError when a
+  // component cannot be checkpointed or the scene changed during the run
+  // (robots or components added or removed, a scene loaded).
+  std::string saveState() const;
+  // Restores saveState()'s bytes into a Simulation built from the same
+  // scenario with RunOptions::resuming, before its first step; `source`
+  // names the bytes in errors (UserError for bytes that do not fit).
+  void loadState(std::string_view bytes, const std::string& source);
 
   std::vector<DrawItem> drawItems() const;
   // Rays are recorded only after recordRays(true) (costs a little).

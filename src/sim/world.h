@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "annevo/state_io.h"
 #include "config.h"
 #include "sim/game_manager.h"
 #include "sim/types.h"
@@ -141,6 +142,12 @@ class PhysicsWorld {
   // Appends the floor, walls, map bodies and objects.
   void appendDrawItems(std::vector<DrawItem>& items) const;
 
+  // Checkpoints (docs/checkpoints.md): ODE's random state of this world, the
+  // movable map bodies, and the plugin objects (ids, specs, bodies). load
+  // replaces the objects of a world built afresh from the same scenario.
+  void saveState(annevo::StateWriter& out) const;
+  void loadState(annevo::StateReader& in);
+
  private:
   struct Body {
     dGeomID geom = nullptr;
@@ -197,6 +204,10 @@ class PhysicsWorld {
   int rayExclude_ = -1;
   RayHit rayBest_;
 };
+
+// A body's position, quaternion, velocities and enabled flag (exact bits).
+void writeBody(annevo::StateWriter& out, dBodyID body);
+void readBody(annevo::StateReader& in, dBodyID body);
 
 // Row-major 3x3 rotation of an ODE matrix (dMatrix3 is 3x4).
 void toRowMajor(const dReal* R, double out[9]);
