@@ -80,6 +80,13 @@ if(TARGET test_tools AND TARGET annevo)
                                  ${PROJECT_SOURCE_DIR})
   set_tests_properties(progress PROPERTIES LABELS tools TIMEOUT 300)
 endif()
+if(TARGET swarmsim)
+  # swarmsim checkpoints: runs killed with SIGKILL at seeded random moments and
+  # resumed, byte for byte against uninterrupted runs; refused resumes.
+  add_test(NAME kill_resume COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/sim/kill_resume.py ${PROJECT_BINARY_DIR}
+                                    ${PROJECT_SOURCE_DIR} 6)
+  set_tests_properties(kill_resume PROPERTIES LABELS resume TIMEOUT 600)
+endif()
 if(TARGET test_export AND TARGET annevo)
   add_dependencies(test_export annevo)
 endif()

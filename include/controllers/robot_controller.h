@@ -94,6 +94,12 @@ class RobotController : public sim::ControllerComponentBase, public FoodListener
   void initialize() override;
   void ProcessMessage(const sim::Message& message) override;
   void RobotFoundFood() override { ++pendingFood_; }
+  // Checkpoints (docs/checkpoints.md; robot_controller_state.cpp): the
+  // phase, counters, the network under evaluation and the driver's neuron
+  // states, the fitness accumulators, the best network, the algorithm, the
+  // exchange in progress and the logs' lengths. Not in mode=offline.
+  void saveState(annevo::StateWriter& out) const override;
+  void loadState(annevo::StateReader& in) override;
 
   const RobotControllerConfig& config() const { return config_; }
   Phase phase() const { return phase_; }
@@ -142,6 +148,7 @@ class RobotController : public sim::ControllerComponentBase, public FoodListener
   int pendingFood_ = 0;
   long long foodTotal_ = 0;
   const ann::RTNN* current_ = nullptr;  // the network under evaluation (the algorithm's, or bestNet_/watched_)
+  std::optional<ann::RTNN> resumed_;    // after loadState: the algorithm's network under evaluation
   std::optional<ann::RTNN> watched_;    // evolve=false: the network of `network`
   std::size_t proximityIndex_ = 0;      // the proximity sensor's index on the robot
   double proximityMax_ = 1.0;           // its largest reading
@@ -160,7 +167,7 @@ class RobotController : public sim::ControllerComponentBase, public FoodListener
   std::uint64_t batches_ = 0;
   double offlineTime_ = 0.0;
 
-  annevo::StreamedOutput evalLog_, genLog_;  // docs/files.md
+  mutable annevo::StreamedOutput evalLog_, genLog_;  // docs/files.md (mutable: saveState flushes them)
 
   // Exchange.
   std::size_t rabIndex_ = 0;

@@ -51,6 +51,17 @@ class Manifest {
   // architecture, cpus (hardware threads) and the process id, so a
   // manifest that still says "running" can be told from a killed run.
   static nlohmann::ordered_json machine();
+  // Checkpoints (docs/checkpoints.md): the interval in simulated seconds
+  // (part of the run's definition; 0 = none), the checkpoints written so far
+  // and the latest one, and every resume (its tick and time, and what
+  // --force overrode).
+  void setCheckpointEvery(double seconds) { checkpointEvery_ = seconds; }
+  void noteCheckpoint(std::uint64_t tick, double time);
+  void noteResume(std::uint64_t tick, double time, std::vector<std::string> overridden);
+  // A run continued from a checkpoint keeps the start time, checkpoints and
+  // resumes of its manifest `file` (UserError naming it when unreadable).
+  void continueFrom(const std::string& file);
+
   static std::string version();    // annevo's version (CMake project version)
   static std::string gitCommit();  // commit of the source tree at configure time
   static std::string utcNow();     // e.g. 2026-12-21T22:00:00Z
@@ -63,6 +74,27 @@ class Manifest {
   bool hasSeed_ = false;
   std::vector<std::uint64_t> seeds_;
   std::vector<ManifestFile> files_;
+  double checkpointEvery_ = -1;  // < 0: not written
+  std::uint64_t checkpoints_ = 0, lastTick_ = 0;
+  double lastTime_ = 0;
+  std::string lastAt_;
+  struct Resume {
+    std::string at;
+    std::uint64_t tick = 0;
+    double time = 0;
+    std::vector<std::string> overridden;
+  };
+  std::vector<Resume> resumes_;
 };
+
+// What a run folder's manifest says about the command that made it (for
+// swarmsim --resume): the program, its arguments (argv), the working folder.
+struct RecordedCommand {
+  std::string program;
+  std::vector<std::string> command;
+  std::string workingDirectory;
+};
+// UserError naming `file` when it is missing or not such a manifest.
+RecordedCommand readRecordedCommand(const std::string& file);
 
 }  // namespace annevo::run

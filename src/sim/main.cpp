@@ -5,6 +5,8 @@
 //            [--trace FILE.csv] [--scene-every K] [--gui] [--screenshot FILE]
 //            [--screenshot-every K DIR] [--rays] [--quiet] [--ros [--ros-timeout S]]
 //            [--plugin-path DIR]... [--allow-plugin FILE]...
+//   swarmsim SCENARIO.xml ... [--checkpoint-every S]
+//   swarmsim --resume DIR [--force]
 //   swarmsim SCENARIO.xml --seeds 1-30 --output DIR [--workers N] [...]
 //   swarmsim OFFLINE.xml [--workers N] [--seed S] [--output DIR]
 //
@@ -19,6 +21,11 @@
 // records the run (docs/swarmsim.md, "The run manifest"). SIGINT/SIGTERM end
 // the run after the current tick: outputs are completed, the manifest says
 // "interrupted", the exit code is 128 + the signal.
+//
+// Checkpoints (docs/checkpoints.md): every --checkpoint-every simulated
+// seconds (default 60) the state goes to OUTPUT/checkpoint.bin and the world
+// is rebuilt from it, exactly as --resume DIR rebuilds it, so a run killed
+// at any moment and resumed writes the same bytes as one never killed.
 //
 // --ros (when built with ROS 1): the robots marked external="true" are run by
 // controllers outside, through ROS topics at simulated time (ros_bridge.h).
@@ -49,6 +56,8 @@
 #include "annevo/files.h"
 #include "annevo/number_text.h"
 #include "annevo/params.h"
+#include "annevo/state_io.h"
+#include "checkpoint.h"
 #include "cli.h"
 #include "distributed/cluster.h"
 #include "distributed/dispatch.h"
@@ -75,6 +84,7 @@ namespace {
 
 constexpr double kMaxSeconds = 1e9;            // s: about 32 years of simulated time
 constexpr long long kMaxSteps = 100000000000;  // ticks
+constexpr double kDefaultCheckpointEvery = 60;  // simulated s
 
 // K of --screenshot-every K DIR.
 annevo::ParamSpec screenshotEverySpec() {
@@ -90,7 +100,9 @@ struct Options {
   std::vector<std::string> screenshotEvery;
   std::uint64_t sceneEvery = 0;
   bool gui = false, quiet = false, rays = false;
-  bool force = false;  // --force: write into a non-empty --output folder
+  bool force = false;  // --force: write into a non-empty --output folder; resume despite differences
+  std::optional<double> checkpointEvery;  // --checkpoint-every, when given
+  std::string resume;                     // --resume DIR: the run folder (absolute)
   annevo::cli::ProgressMode progress = annevo::cli::ProgressMode::Auto;
   bool ros = false;
   double rosTimeout = 10;
@@ -179,24 +191,45 @@ std::string defaultOutputDir(std::uint64_t seed) {
 }
 
 // The pose trace, written to a temporary file beside FILE and renamed when
-// complete (docs/files.md).
+// complete (docs/files.md). In a run with checkpoints the temporary file is
+// FILE.partial, which a resume cuts back to its length at the checkpoint and
+// continues.
 class Trace {
  public:
-  explicit Trace(const std::string& file) : out_(file, "--trace") {
-    out_.stream() << "time,robot,x,y,z,yaw\n" << std::setprecision(9);
+  // `resumeAt`: the length of FILE.partial to continue from.
+  Trace(const std::string& file, bool checkpoints, std::optional<std::uint64_t> resumeAt) : file_(file) {
+    if (!checkpoints) {
+      atomic_.emplace(file, "--trace");
+    } else {
+      partial_.open(file + ".partial", "--trace", resumeAt.has_value());
+      if (resumeAt) partial_.truncate(*resumeAt);
+    }
+    stream() << std::setprecision(9);
+    if (!resumeAt) stream() << "time,robot,x,y,z,yaw\n";
   }
   void write(sim::Simulation& s) {
-    std::ostream& out = out_.stream();
+    std::ostream& out = stream();
     for (sim::Robot* r : s.gameManager().robots()) {
       const sim::Pose p = r->pose();
       out << s.time() << ',' << annevo::csvField(r->name()) << ',' << p.x << ',' << p.y << ',' << p.z << ',' << p.yaw
           << '\n';
     }
   }
-  void commit() { out_.commit(); }
+  // Bytes written so far (checkpoints only).
+  std::uint64_t size() { return partial_.size(); }
+  void commit() {
+    if (atomic_) return atomic_->commit();
+    partial_.close();
+    std::error_code ec;
+    fs::rename(file_ + ".partial", file_, ec);
+    if (ec) throw annevo::UserError("--trace: cannot rename " + file_ + ".partial to it: " + ec.message(), file_);
+  }
 
  private:
-  annevo::AtomicOutput out_;
+  std::ostream& stream() { return atomic_ ? atomic_->stream() : partial_.stream(); }
+  std::string file_;
+  std::optional<annevo::AtomicOutput> atomic_;
+  annevo::StreamedOutput partial_;
 };
 
 // An output file named on the command line is checked before the run, not
@@ -267,9 +300,10 @@ int run(const Options& o) {
     });
   }
   const std::uint64_t seed = o.seed.value_or(scenario.world.seed);
-  const std::string outputDir = o.output.empty() ? defaultOutputDir(seed) : o.output;
-  if (o.output.empty()) annevo::createOutputFolder("runs", "the default output folder");
-  sim::createRunFolder(outputDir, "--output", o.force);
+  const bool resuming = !o.resume.empty();
+  const std::string outputDir = resuming ? o.resume : o.output.empty() ? defaultOutputDir(seed) : o.output;
+  if (o.output.empty() && !resuming) annevo::createOutputFolder("runs", "the default output folder");
+  if (!resuming) sim::createRunFolder(outputDir, "--output", o.force);
   checkOutputFile(o.trace, "--trace");  // after the output folder, which may hold them
   checkOutputFile(o.screenshot, "--screenshot");
   if (!everyDir.empty()) annevo::createOutputFolder(everyDir, "--screenshot-every");
@@ -291,13 +325,52 @@ int run(const Options& o) {
     total = static_cast<std::uint64_t>(std::llround(seconds / dt));
   }
 
+  // Checkpoints (docs/checkpoints.md): a tick count, 0 = none.
+  const double checkpointEvery = o.checkpointEvery.value_or(kDefaultCheckpointEvery);
+  std::uint64_t checkpointTicks = 0;
+  if (checkpointEvery > 0) {
+    const double ticks = std::round(checkpointEvery / dt);
+    if (ticks < 1)
+      throw annevo::UserError("--checkpoint-every " + annevo::numberText(checkpointEvery) +
+                              " is less than one time step (" + annevo::numberText(dt) +
+                              " s); expected 0 (no checkpoints) or at least one time step");
+    checkpointTicks = ticks > static_cast<double>(kMaxSteps) ? static_cast<std::uint64_t>(kMaxSteps)
+                                                             : static_cast<std::uint64_t>(ticks);
+  }
+  const std::string manifestFile = (fs::path(outputDir) / "manifest.json").string();
+  const std::string checkpointFile = (fs::path(outputDir) / "checkpoint.bin").string();
+  // --resume: the checkpoint, checked against this build and the files the run read.
+  std::optional<sim::Checkpoint> resumed;
+  std::vector<std::string> overridden;
+  if (resuming) {
+    std::error_code ec;
+    if (!fs::exists(checkpointFile, ec))
+      throw annevo::UserError("no checkpoint to resume from: the run wrote none (checkpoints come every "
+                              "--checkpoint-every simulated seconds, 60 by default, when every component of the "
+                              "run can be saved; see its manifest.json); expected " +
+                                  checkpointFile,
+                              outputDir);
+    resumed = sim::readCheckpoint(checkpointFile);
+    overridden = sim::checkpointDifferences(resumed->header);
+    if (!overridden.empty()) {
+      std::string list;
+      for (const auto& d : overridden) list += "\n  " + d;
+      if (!o.force)
+        throw annevo::UserError("cannot resume: the run is not the one of the checkpoint:" + list +
+                                    "\nexpected the same annevo build and the same files (--force resumes anyway, "
+                                    "and the result may differ from an uninterrupted run)",
+                                checkpointFile);
+      if (!o.quiet) std::fprintf(stderr, "swarmsim: --force: resuming although:%s\n", list.c_str());
+    }
+  }
+
   annevo::run::Manifest manifest("swarmsim", o.argc, o.argv);
+  if (resuming) manifest.continueFrom(manifestFile);
   manifest.setSeed(seed);
   manifest.addFile("scenario", o.scenario);
-  const std::string manifestFile = (fs::path(outputDir) / "manifest.json").string();
-  sim::Simulation simulation(scenario, sim::RunOptions{outputDir, seed});
+  auto simulation = std::make_unique<sim::Simulation>(scenario, sim::RunOptions{outputDir, seed, resuming});
   std::string offlineName;
-  sim::OfflineEvolution* offline = sim::offlineController(simulation, &offlineName);
+  sim::OfflineEvolution* offline = sim::offlineController(*simulation, &offlineName);
   if (offline) {
     // The host world is not stepped: flags about its ticks have nothing to act on.
     const std::pair<bool, const char*> stepping[] = {{o.seconds.has_value(), "--seconds"},
@@ -326,31 +399,81 @@ int run(const Options& o) {
     manifest.addFile("plugin", p.path, p.sha256);
     if (!o.quiet) std::fprintf(stderr, "swarmsim: plugin %s sha256 %s\n", p.path.c_str(), p.sha256.c_str());
   }
-  for (const auto& [role, path] : simulation.inputFiles()) manifest.addFile(role, path);
+  for (const auto& [role, path] : simulation->inputFiles()) manifest.addFile(role, path);
+  // Checkpoints need a world the host may rebuild and components that save
+  // themselves; the default interval gives way quietly, a given one is an error.
+  std::string noCheckpoints;
+  if (checkpointTicks > 0) {
+    if (offline)
+      noCheckpoints = "controller '" + offlineName + "' evolves offline (mode=offline), which is not checkpointed";
+    else if (wantsPictures)
+      noCheckpoints = "--gui and --screenshot show one world for the whole run";
+    else if (o.ros)
+      noCheckpoints = "--ros runs robots outside swarmsim";
+    else if (o.sceneEvery > 0)
+      noCheckpoints = "--scene-every records a scene that a rebuilt world would start again";
+    else
+      try {
+        (void)simulation->saveState();
+      } catch (const annevo::UserError& e) {
+        noCheckpoints = e.what();
+      }
+  }
+  if (!noCheckpoints.empty()) {
+    if (o.checkpointEvery || resuming)
+      throw annevo::UserError("--checkpoint-every " + annevo::numberText(checkpointEvery) + ": " + noCheckpoints +
+                              (noCheckpoints.find("expected") == std::string::npos
+                                   ? "; expected --checkpoint-every 0 for this run"
+                                   : ""));
+    if (!offline && !wantsPictures && !o.ros && o.sceneEvery == 0 && !o.quiet)
+      std::fprintf(stderr, "swarmsim: no checkpoints: %s\n", noCheckpoints.c_str());
+    checkpointTicks = 0;
+  }
+  manifest.setCheckpointEvery(checkpointTicks > 0 ? checkpointEvery : 0);
+  // The run's part of a checkpoint: ticks done, the interval, the trace's length; then the world's.
+  std::uint64_t done = 0;
+  std::optional<std::uint64_t> traceAt;
+  std::string worldState;
+  if (resumed) {
+    annevo::StateReader in(resumed->body, checkpointFile);
+    in.tag("swarmsim");
+    done = in.u64();
+    const std::size_t at = in.position();
+    if (const std::uint64_t ticks = in.u64(); ticks != checkpointTicks)
+      in.failAt(at, "the checkpoint interval of these flags (" + std::to_string(checkpointTicks) + " ticks)",
+                std::to_string(ticks));
+    if (in.boolean()) traceAt = in.u64();
+    if (traceAt.has_value() != !o.trace.empty())
+      in.fail(o.trace.empty() ? "a run without --trace" : "a run with --trace", traceAt ? "a trace" : "none");
+    worldState = in.str();
+    in.expectEnd();
+    simulation->loadState(worldState, checkpointFile);
+    manifest.noteResume(simulation->tick(), simulation->time(), overridden);
+  }
   catchInterrupts();  // from when the manifest says "running": a signal ends the run before its first tick too
   manifest.write(manifestFile, "running");
-  if (o.rays) simulation.recordRays(true);
+  if (o.rays) simulation->recordRays(true);
 #ifdef SWARMSIM_HAVE_ROS
   if (o.ros) {
-    auto bridge = std::make_unique<sim::RosBridge>(simulation.gameManager(), external, o.rosTimeout, o.scenario);
+    auto bridge = std::make_unique<sim::RosBridge>(simulation->gameManager(), external, o.rosTimeout, o.scenario);
     bridge->waitForControllers();
-    simulation.gameManager().addComponent(std::move(bridge));
+    simulation->gameManager().addComponent(std::move(bridge));
   }
 #endif
   std::optional<Trace> trace;
   if (!o.trace.empty()) {
-    trace.emplace(o.trace);
-    trace->write(simulation);
+    trace.emplace(o.trace, checkpointTicks > 0, traceAt);
+    if (!traceAt) trace->write(*simulation);
   }
   std::optional<sim::SceneRecorder> scene;
-  if (o.sceneEvery > 0) scene.emplace(simulation, (fs::path(outputDir) / "scene.jsonl").string(), o.sceneEvery);
+  if (o.sceneEvery > 0) scene.emplace(*simulation, (fs::path(outputDir) / "scene.jsonl").string(), o.sceneEvery);
 #ifdef SWARMSIM_HAVE_RENDER
   sim::RenderOptions ro;
   ro.showRays = o.rays;
   std::unique_ptr<sim::Renderer> window, offscreen;
-  if (o.gui) window = std::make_unique<sim::Renderer>(simulation, sim::Renderer::Mode::Window, ro);
+  if (o.gui) window = std::make_unique<sim::Renderer>(*simulation, sim::Renderer::Mode::Window, ro);
   if (!o.screenshot.empty() || every > 0)
-    offscreen = std::make_unique<sim::Renderer>(simulation, sim::Renderer::Mode::Offscreen, ro);
+    offscreen = std::make_unique<sim::Renderer>(*simulation, sim::Renderer::Mode::Offscreen, ro);
   sim::Renderer* pictures = offscreen.get();
   int shot = 0;
   auto snapshot = [&] {
@@ -366,17 +489,17 @@ int run(const Options& o) {
   const auto start = std::chrono::steady_clock::now();
   // In the window, about real time: enough ticks per frame for 1/60 s.
   const std::uint64_t perFrame = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround((1.0 / 60) / dt)));
-  std::uint64_t done = 0;
   // An error during the run still leaves a manifest that says so.
   struct FailedRun {
     annevo::run::Manifest& manifest;
     const std::string& file;
-    sim::Simulation& simulation;
+    std::unique_ptr<sim::Simulation>& simulation;
     bool ended = false;
     ~FailedRun() {
       if (ended) return;
       try {
-        for (const auto& [role, path] : simulation.inputFiles()) manifest.addFile(role, path);
+        if (simulation)
+          for (const auto& [role, path] : simulation->inputFiles()) manifest.addFile(role, path);
         manifest.write(file, "failed");
       } catch (...) {  // the run's own error is the one to report
       }
@@ -407,14 +530,44 @@ int run(const Options& o) {
     return true;
   };
 #endif
-  while (!offline && done < total && !simulation.gameManager().stopRequested() && !interruptSignal) {
+  // A checkpoint: the state to checkpoint.bin, then the world rebuilt from
+  // the scenario and restored from those bytes, exactly as --resume does.
+  const std::uint64_t startDone = done;
+  auto checkpoint = [&] {
+    const std::string state = simulation->saveState();
+    annevo::StateWriter host;
+    host.tag("swarmsim");
+    host.u64(done);
+    host.u64(checkpointTicks);
+    host.boolean(trace.has_value());
+    if (trace) host.u64(trace->size());
+    host.str(state);
+    for (const auto& [role, path] : simulation->inputFiles()) manifest.addFile(role, path);
+    sim::CheckpointHeader header;
+    header.version = annevo::run::Manifest::version();
+    header.commit = annevo::run::Manifest::gitCommit();
+    header.files = manifest.files();
+    header.time = simulation->time();
+    header.tick = simulation->tick();
+    sim::writeCheckpoint(checkpointFile, header, host.bytes());
+    simulation.reset();
+    simulation = std::make_unique<sim::Simulation>(scenario, sim::RunOptions{outputDir, seed, true});
+    simulation->loadState(state, checkpointFile);
+    if (o.rays) simulation->recordRays(true);
+    manifest.noteCheckpoint(header.tick, header.time);
+    manifest.write(manifestFile, "running");
+  };
+  while (!offline && done < total && !simulation->gameManager().stopRequested() && !interruptSignal) {
 #ifdef SWARMSIM_HAVE_RENDER
     if (window && !waitWhilePaused()) break;  // the window was closed
 #endif
-    simulation.step();
+    simulation->step();
     ++done;
-    if (trace) trace->write(simulation);
-    if (scene) scene->afterTick(simulation);
+    if (trace) trace->write(*simulation);
+    if (scene) scene->afterTick(*simulation);
+    if (checkpointTicks > 0 && simulation->tick() % checkpointTicks == 0 && done < total &&
+        !simulation->gameManager().stopRequested() && !interruptSignal)
+      checkpoint();
 #ifdef SWARMSIM_HAVE_RENDER
     if (every > 0 && done % static_cast<std::uint64_t>(every) == 0) snapshot();
     if (window && (done % perFrame == 0 || window->controls().paused)) {
@@ -437,14 +590,15 @@ int run(const Options& o) {
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       char text[200];
       std::snprintf(text, sizeof text, "%.1f of %.1f s simulated (%.0f%%), %.2fx real time",
-                    simulation.time(), static_cast<double>(total) * dt, 100.0 * static_cast<double>(done) / total,
-                    simulation.time() / wall);
-      progress.show(std::string(text) + evolutionProgress(simulation.gameManager().controllers()) + ", about " +
-                    annevo::cli::durationText(wall * static_cast<double>(total - done) / static_cast<double>(done)) +
+                    simulation->time(), static_cast<double>(total) * dt, 100.0 * static_cast<double>(done) / total,
+                    (static_cast<double>(done - startDone) * dt) / wall);
+      progress.show(std::string(text) + evolutionProgress(simulation->gameManager().controllers()) + ", about " +
+                    annevo::cli::durationText(wall * static_cast<double>(total - done) /
+                                              static_cast<double>(std::max<std::uint64_t>(1, done - startDone))) +
                     " to go");
     }
   }
-  simulation.finish();
+  simulation->finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   progress.clear();
 #ifdef SWARMSIM_HAVE_RENDER
@@ -452,9 +606,9 @@ int run(const Options& o) {
   // The window closes when the run ends (--seconds, --steps, <World duration>).
 #endif
   if (trace) trace->commit();
-  if (scene) scene->commit(simulation);
-  for (const auto& [role, path] : simulation.inputFiles()) manifest.addFile(role, path);
-  const bool stopped = simulation.gameManager().stopRequested();
+  if (scene) scene->commit(*simulation);
+  for (const auto& [role, path] : simulation->inputFiles()) manifest.addFile(role, path);
+  const bool stopped = simulation->gameManager().stopRequested();
   manifest.write(manifestFile, interruptSignal ? "interrupted" : stopped ? "stopped" : "finished");
   failedRun.ended = true;
   if (interruptSignal && offlineRun) {
@@ -505,14 +659,23 @@ int main(int argc, char** argv) {
                                "record the scene every K ticks into OUTPUT/scene.jsonl, the replay of `annevo report` "
                                "(docs/report.md)"),
             ParamSpec::real("ros_timeout", 10, 0.001, 3600,
-                            "wall seconds to wait for a controller to connect or answer a tick")});
+                            "wall seconds to wait for a controller to connect or answer a tick"),
+            ParamSpec::real("checkpoint_every", kDefaultCheckpointEvery, 0, kMaxSeconds,
+                            "simulated seconds between checkpoints into OUTPUT/checkpoint.bin, 0 = none; part of the "
+                            "run's definition (docs/checkpoints.md)")});
   numbers.option("seconds")->excludes(numbers.option("steps"));
   app.add_option("--output", o.output,
                  "The run's output folder, handed to plugins; its parent must exist (default: runs/DATE-TIME-seedS)")
       ->check(annevo::cli::fileName());
   app.add_flag("--force", o.force,
                "Write into a non-empty --output folder (an earlier run's files of the same names are replaced, "
-               "others stay)");
+               "others stay); with --resume, resume although the build or a file the run read changed");
+  std::string resume;
+  app.add_option("--resume", resume,
+                 "Continue the run in folder DIR from its last checkpoint, with the scenario and flags of "
+                 "DIR/manifest.json (docs/checkpoints.md)")
+      ->type_name("DIR")
+      ->check(annevo::cli::fileName());
   app.add_option("--trace", o.trace, "Write every robot's pose each tick as CSV (time,robot,x,y,z,yaw)")
       ->check(annevo::cli::fileName());
   app.add_flag("--gui", o.gui, "Open a window (orbit camera: drag to rotate, wheel to zoom)");
@@ -564,9 +727,61 @@ int main(int argc, char** argv) {
         if (on) distributed::stopWorkers(c);
       }
     } stopRanks{cluster, cluster.distributed() && seeds.empty()};
-    checkPluginFlags(o.pluginTrust);
     o.argc = argc;
     o.argv = argv;
+    // --resume DIR: the command of DIR/manifest.json, parsed again in its working folder.
+    static std::vector<std::string> recorded;
+    static std::vector<const char*> recordedArgv;
+    if (!resume.empty()) {
+      for (CLI::Option* opt : app.get_options())
+        if (opt->count() > 0 && opt->get_name() != "--resume" && opt->get_name() != "--force" &&
+            opt->get_name() != "--quiet" && opt->get_name() != "--progress")
+          throw annevo::UserError("--resume DIR takes the scenario and flags from DIR/manifest.json; expected only "
+                                  "--force, --quiet or --progress beside it, found " +
+                                  (opt->get_name().empty() ? std::string("a scenario") : opt->get_name()));
+      const std::string dir = fs::absolute(resume).lexically_normal().string();
+      const std::string manifestFile = (fs::path(dir) / "manifest.json").string();
+      std::error_code ec;
+      const auto seedFolders = [&] {
+        for (const auto& e : fs::directory_iterator(dir, ec))
+          if (e.is_directory(ec) && e.path().filename().string().rfind("seed-", 0) == 0) return true;
+        return false;
+      };
+      if (!fs::exists(manifestFile, ec) && seedFolders())
+        throw annevo::UserError("holds the seed folders of a --seeds run: each seed's folder resumes on its own; "
+                                "expected swarmsim --resume " + dir + "/seed-K",
+                                dir);
+      const annevo::run::RecordedCommand rc = annevo::run::readRecordedCommand(manifestFile);
+      if (rc.program != "swarmsim")
+        throw annevo::UserError("is the manifest of '" + rc.program + "'; expected a swarmsim run folder",
+                                manifestFile);
+      if (std::find(rc.command.begin(), rc.command.end(), "--seeds") != rc.command.end())
+        throw annevo::UserError("holds a --seeds run: each seed's folder resumes on its own; expected "
+                                "swarmsim --resume " + dir + "/seed-K",
+                                manifestFile);
+      const bool force = o.force, quiet = o.quiet;
+      const annevo::cli::ProgressMode progress = o.progress;
+      recorded = rc.command;
+      for (const auto& a : recorded) recordedArgv.push_back(a.c_str());
+      if (!rc.workingDirectory.empty() && fs::is_directory(rc.workingDirectory, ec))
+        fs::current_path(rc.workingDirectory, ec);
+      app.clear();
+      try {
+        app.parse(static_cast<int>(recordedArgv.size()), recordedArgv.data());
+      } catch (const CLI::ParseError& e) {
+        throw annevo::UserError("has a command this swarmsim cannot parse (" + std::string(e.what()) +
+                                    "); expected the command of a swarmsim run",
+                                manifestFile);
+      }
+      o.force = force;
+      o.quiet = o.quiet || quiet;
+      if (progress != annevo::cli::ProgressMode::Auto) o.progress = progress;
+      o.resume = dir;
+      o.argc = static_cast<int>(recordedArgv.size());
+      o.argv = recordedArgv.data();
+      if (!seeds.empty()) throw annevo::UserError("holds a --seeds run; expected a single run's folder", manifestFile);
+    }
+    checkPluginFlags(o.pluginTrust);
     if (list) return listControllers(o.scenario, o.pluginTrust);
     if (o.scenario.empty()) throw annevo::UserError("a scenario file is required (e.g. scenarios/food_gathering.xml)");
     const annevo::ParamSet n = numbers.parse();
@@ -575,6 +790,7 @@ int main(int argc, char** argv) {
     if (n.wasGiven("seed")) o.seed = n.getSeed("seed");
     if (n.wasGiven("scene_every")) o.sceneEvery = static_cast<std::uint64_t>(n.getInt("scene_every"));
     o.rosTimeout = n.getDouble("ros_timeout");
+    if (n.wasGiven("checkpoint_every")) o.checkpointEvery = n.getDouble("checkpoint_every");
     if (!seeds.empty()) {
       if (o.output.empty()) throw annevo::UserError("--seeds needs --output DIR (every seed runs into DIR/seed-K)");
       return sim::runSeeds(argc, argv, seeds, o.output, o.workers, o.force);
