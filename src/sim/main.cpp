@@ -201,12 +201,27 @@ class Trace {
     if (!checkpoints) {
       atomic_.emplace(file, "--trace");
     } else {
-      partial_.open(file + ".partial", "--trace", resumeAt.has_value());
-      if (resumeAt) partial_.truncate(*resumeAt);
+      target_ = annevo::checkOutputFile(file, "--trace");  // a symbolic link's target is replaced, the link stays
+      guarded([&] {
+        partial_.open(target_ + ".partial", "--trace", resumeAt.has_value());
+        if (resumeAt) partial_.truncate(*resumeAt);
+      });
     }
     stream() << std::setprecision(9);
     if (!resumeAt) stream() << "time,robot,x,y,z,yaw\n";
   }
+  // Ended by an error (not by a kill): no partial file stays behind.
+  ~Trace() {
+    if (atomic_ || committed_) return;
+    try {
+      partial_.close();
+    } catch (const annevo::UserError&) {  // the run's own error is the one to report
+    }
+    std::error_code ec;
+    fs::remove(target_ + ".partial", ec);
+  }
+  Trace(const Trace&) = delete;
+  Trace& operator=(const Trace&) = delete;
   void write(sim::Simulation& s) {
     std::ostream& out = stream();
     for (sim::Robot* r : s.gameManager().robots()) {
@@ -216,20 +231,35 @@ class Trace {
     }
   }
   // Bytes written so far (checkpoints only).
-  std::uint64_t size() { return partial_.size(); }
+  std::uint64_t size() {
+    std::uint64_t n = 0;
+    guarded([&] { n = partial_.size(); });
+    return n;
+  }
   void commit() {
     if (atomic_) return atomic_->commit();
-    partial_.close();
+    guarded([&] { partial_.close(); });
     std::error_code ec;
-    fs::rename(file_ + ".partial", file_, ec);
-    if (ec) throw annevo::UserError("--trace: cannot rename " + file_ + ".partial to it: " + ec.message(), file_);
+    fs::rename(target_ + ".partial", target_, ec);
+    if (ec) throw annevo::UserError("--trace: cannot rename " + target_ + ".partial to it: " + ec.message(), file_);
+    committed_ = true;
   }
 
  private:
   std::ostream& stream() { return atomic_ ? atomic_->stream() : partial_.stream(); }
-  std::string file_;
+  // Errors of the partial file name the trace file.
+  template <class F>
+  void guarded(F f) {
+    try {
+      f();
+    } catch (const annevo::UserError& e) {
+      throw annevo::UserError(e.message(), file_);
+    }
+  }
+  std::string file_, target_;
   std::optional<annevo::AtomicOutput> atomic_;
   annevo::StreamedOutput partial_;
+  bool committed_ = false;
 };
 
 // An output file named on the command line is checked before the run, not
