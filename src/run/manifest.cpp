@@ -98,6 +98,8 @@ nlohmann::ordered_json Manifest::machine() {
   m["cpus"] = std::thread::hardware_concurrency();
   m["pid"] = static_cast<long long>(::getpid());
   return m;
+}
+
 void Manifest::noteCheckpoint(std::uint64_t tick, double time) {
   ++checkpoints_;
   lastTick_ = tick;

@@ -544,7 +544,7 @@ int run(const Options& o) {
                                        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
                                    progress.show("offline, " + std::to_string(s.worlds) + " evaluation worlds in " +
                                                  annevo::cli::durationText(wall) +
-                                                 evolutionProgress(simulation.gameManager().controllers()));
+                                                 evolutionProgress(simulation->gameManager().controllers()));
                                  });
 #ifdef SWARMSIM_HAVE_RENDER
   // The window's pace: a frame every perFrame ticks, at the window's speed
