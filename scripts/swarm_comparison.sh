@@ -18,10 +18,12 @@ mkdir -p "$out"
 "$here/scripts/swarm_exchange_variant.sh" on > "$out/swarm_exchange_on.xml"
 "$here/scripts/swarm_exchange_variant.sh" off > "$out/swarm_exchange_off.xml"
 # Both variants at once, one process each: whenever the job is stopped, both
-# have (about) the same seeds done.
+# have (about) the same seeds done. The stored runs of docs/results/swarm.md
+# were made without checkpoints, and the checkpoint interval is part of a
+# run's definition (docs/checkpoints.md): --checkpoint-every 0 keeps them.
 pids=""
 for mode in on off; do
-  "$swarmsim" "$out/swarm_exchange_$mode.xml" --seeds "$seeds" --workers 1 --output "$out/$mode" \
+  "$swarmsim" "$out/swarm_exchange_$mode.xml" --seeds "$seeds" --workers 1 --output "$out/$mode" --checkpoint-every 0 \
     > "$out/$mode.log" 2>&1 &
   pids="$pids $!"
 done
