@@ -105,6 +105,16 @@ def fmt(x, digits=3):
     return f"{x:.{digits}f}"
 
 
+def write_between(page, begin, stop, lines):
+    """Replaces the text between the markers `begin` and `stop` of `page` by `lines`."""
+    text = open(page).read()
+    if begin not in text or stop not in text:
+        fail(f"{page}: no '{begin}' ... '{stop}' markers")
+    head, rest = text.split(begin, 1)
+    _, tail = rest.split(stop, 1)
+    open(page, "w").write(head + begin + "\n" + "\n".join(lines) + "\n" + stop + tail)
+
+
 def main():
     if len(sys.argv) != 5:
         fail("usage: swarm_summary.py ON_DIR OFF_DIR PAGE.md PLOT.png")
@@ -190,13 +200,7 @@ def main():
         f"taken {fmt(np.mean([m[1] for m in migrations]), 0)} (migrations.csv), i.e. "
         f"{fmt(np.mean([m[1] for m in migrations]) / evaluations_per_run(on), 2)} migrants taken per evaluation.",
     ]
-    text = open(page).read()
-    begin, stop = "<!-- numbers: docs/results/swarm_summary.py -->", "<!-- end of numbers -->"
-    if begin not in text or stop not in text:
-        fail(f"{page}: no '{begin}' ... '{stop}' markers")
-    head, rest = text.split(begin, 1)
-    _, tail = rest.split(stop, 1)
-    open(page, "w").write(head + begin + "\n" + "\n".join(lines) + "\n" + stop + tail)
+    write_between(page, "<!-- numbers: docs/results/swarm_summary.py -->", "<!-- end of numbers -->", lines)
     print("\n".join(lines))
 
 
