@@ -30,6 +30,10 @@ namespace distributed {
 // True if this build can join MPI jobs.
 bool mpiBuilt();
 
+// What rank 0 prints when the MPI job is stopped from outside (a rank died,
+// or the job was cancelled): its outputs are incomplete and how to go on.
+const char* stoppedMessage();
+
 struct Message {
   int source = 0;
   int tag = 0;

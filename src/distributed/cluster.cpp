@@ -25,18 +25,21 @@ bool startedByLauncher() {
   return false;
 }
 
+const char kStoppedMessage[] =
+    "annevo: the MPI job was stopped before its end (a rank died, or the job was cancelled): its outputs are "
+    "incomplete (no Markdown table; a --json file says \"complete\": false and can be continued with --resume)\n";
+
 // Rank 0 stopped from outside (cluster.h, 5): only async-signal-safe calls.
 void stoppedHandler(int sig) {
-  static const char message[] =
-      "annevo: the MPI job was stopped before its end (a rank died, or the job was cancelled): its outputs are "
-      "incomplete (no Markdown table; a --json file says \"complete\": false and can be continued with --resume)\n";
-  const ssize_t ignored = ::write(STDERR_FILENO, message, sizeof message - 1);
+  const ssize_t ignored = ::write(STDERR_FILENO, kStoppedMessage, sizeof kStoppedMessage - 1);
   (void)ignored;
   ::signal(sig, SIG_DFL);
   ::raise(sig);
 }
 
 }  // namespace
+
+const char* stoppedMessage() { return kStoppedMessage; }
 
 bool mpiBuilt() {
 #ifdef ANNEVO_HAVE_MPI

@@ -139,6 +139,8 @@ class RunManifest {
       ended_ = true;
       std::fprintf(stderr, "%sannevo: interrupted by signal %d%s\n", ::isatty(2) ? "\r\x1b[K" : "", signal,
                    advice().c_str());
+      // Under mpirun a signal to rank 0 usually means a rank died or the job was cancelled.
+      if (distributed::Cluster::current().distributed()) std::fputs(distributed::stoppedMessage(), stderr);
     });
   }
 
