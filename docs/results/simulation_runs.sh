@@ -40,4 +40,6 @@ for scen in food_gathering wall_following obstacle_avoidance; do
   done
 done
 # --force: a re-run into the same OUT_DIR replaces its runs.
-xargs -P "${JOBS:-2}" -L 1 sh -c "\"$BUILD/src/sim/swarmsim\" \"\$0\" --seconds $SECONDS_SIM --seed \"\$2\" --output \"\$1\" --quiet --force" < "$jobs"
+# --checkpoint-every 0: the stored runs were made without checkpoints, and the
+# interval is part of a run's definition (docs/checkpoints.md).
+xargs -P "${JOBS:-2}" -L 1 sh -c "\"$BUILD/src/sim/swarmsim\" \"\$0\" --seconds $SECONDS_SIM --seed \"\$2\" --output \"\$1\" --quiet --force --checkpoint-every 0" < "$jobs"

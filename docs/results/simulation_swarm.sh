@@ -14,8 +14,9 @@ OUT=$2
 SECONDS_SIM=${3:-3600}
 SRC=$(cd "$(dirname "$0")/../.." && pwd)
 mkdir -p "$OUT"
-# --force: a re-run into the same OUT_DIR replaces its runs.
+# --force: a re-run into the same OUT_DIR replaces its runs. --checkpoint-every 0:
+# the stored runs were made without checkpoints (docs/checkpoints.md).
 for seed in ${SEEDS:-1 2 3 4 5}; do echo "$seed"; done |
   xargs -P "${JOBS:-2}" -I{} "$BUILD/src/sim/swarmsim" "$SRC/scenarios/swarm_food_gathering.xml" --seconds "$SECONDS_SIM" \
-    --seed {} --output "$OUT/{}" --quiet --force
+    --seed {} --output "$OUT/{}" --quiet --force --checkpoint-every 0
 python3 "$SRC/docs/results/simulation_summary.py" --swarm "$OUT" ${STORE:+--store "$STORE"}
