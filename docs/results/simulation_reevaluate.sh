@@ -27,4 +27,4 @@ for scen in food_gathering wall_following obstacle_avoidance; do
   done
 done
 # --force: a re-run replaces the re-evaluation.
-xargs -P "${JOBS:-2}" -L 1 sh -c "\"$BUILD/src/sim/swarmsim\" \"\$0\" --seconds \"\$2\" --seed 100 --output \"\$1\" --quiet --force" < "$jobs"
+xargs -P "${JOBS:-2}" -L 1 sh -c "\"$BUILD/src/sim/swarmsim\" \"\$0\" --seconds \"\$2\" --seed 100 --output \"\$1\" --quiet --force --checkpoint-every 0" < "$jobs"
