@@ -26,6 +26,10 @@ if(TARGET swarmsim)
   add_test(NAME results_simulation_prefix
            COMMAND ${PROJECT_SOURCE_DIR}/tests/results/simulation_prefix.sh ${PROJECT_BINARY_DIR})
   set_tests_properties(results_simulation_prefix PROPERTIES LABELS results TIMEOUT 300)
+  # Its shipped scenarios and watched controllers: re-run in full (about 15 s of CPU).
+  add_test(NAME results_simulation_shipped
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/results/simulation_shipped.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(results_simulation_shipped PROPERTIES LABELS results TIMEOUT 300)
 endif()
 add_subdirectory(report)
 # annevo over MPI ranks (ctest -L mpi): runs the built annevo under mpirun.

@@ -8,6 +8,8 @@ random-search (random networks): their best and their mean.
     simulation_summary.py OUT_DIR [--online DIR] --store FILE.csv
                                                       also keep every run's figures
     simulation_summary.py --from FILE.csv             the tables of stored runs
+    simulation_summary.py --shipped OUT_DIR|--from FILE.csv [--store FILE.csv]
+                                                      the shipped scenarios' lines
     simulation_summary.py OUT_DIR [--online DIR] --check-prefix FILE.csv
                                                       the runs (a shorter re-run of
                                                       the same seeds) begin with the
@@ -15,8 +17,13 @@ random-search (random networks): their best and their mean.
 --online DIR: the GNARL runs of DIR (simulation_runs.sh with GNARL_PARAMS, the
 online settings) as extra rows "ALG, online settings¹".
 --swarm: OUT_DIR holds the runs of simulation_swarm.sh instead (one folder per
-seed, one log per robot): a table line per seed and robot."""
-import argparse, csv, statistics, sys
+seed, one log per robot): a table line per seed and robot.
+--shipped: OUT_DIR holds the runs of simulation_shipped.sh instead (the
+shipped scenarios as shipped, and the watched saved controllers): a line per
+scenario with its last 3 generations, best so far and the random networks'
+mean (from data/simulation.csv), and a line per watched controller with its
+evaluations."""
+import argparse, csv, json, re, statistics, sys
 from pathlib import Path
 
 SCENARIOS = ["food_gathering", "wall_following", "obstacle_avoidance"]
@@ -24,6 +31,16 @@ ALGS = ["gnarl-classic", "gnarl-island", "eant", "neat", "one-neat", "random-sea
 ONLINE = ", online settings¹"
 FIRST = 10  # evaluations kept per run: the random baseline and the prefix check
 FIELDS = ["scenario", "algorithm", "seed", "evaluations", "best", "last10_mean", "first", "reevaluations"]
+# simulation_shipped.sh's runs: the shipped scenarios that evolve, and those
+# that watch a saved controller (evolution off), each as shipped and with the
+# re-evaluations' seed 100 (folders SCENARIO and SCENARIO-seed100).
+SHIPPED = ["food_gathering", "wall_following", "obstacle_avoidance"]
+WATCHED = ["watch_saved_network"]
+SHIPPED_FIELDS = ["scenario", "controller", "seed", "kind", "number", "evaluations", "best", "mean", "median",
+                  "bestSoFar", "fitness", "time"]
+RESULTS = Path(__file__).resolve().parent
+SCENARIO_DIR = RESULTS.parent.parent / "scenarios"
+LAST = 3  # generations per shipped scenario on the page
 
 
 def evolution_fitness(log):
@@ -72,6 +89,81 @@ def collect_swarm(out, least=20):
                             "last10_mean": repr(statistics.mean(f[-10:])),
                             "first": " ".join(texts[:FIRST]), "reevaluations": ""})
     return records
+
+
+def controller_param(scenario, name):
+    """The value of the shipped scenario's controller parameter `name` (read
+    as text: the scenarios' comments hold "--", which XML parsers refuse)."""
+    text = re.sub(r"<!--.*?-->", "", (SCENARIO_DIR / f"{scenario}.xml").read_text(), flags=re.S)
+    values = re.findall(rf'<Param name="{re.escape(name)}" value="([^"]*)"/>', text)
+    if len(values) == 1:
+        return values[0]
+    sys.exit(f"scenarios/{scenario}.xml: no controller parameter {name}")
+
+
+def one_log(run, name):
+    """The single controller log `name` of a run folder of simulation_shipped.sh."""
+    files = sorted(run.glob(f"*/{name}"))
+    if len(files) != 1:
+        sys.exit(f"{run}: expected one */{name}, found {len(files)}")
+    return files[0]
+
+
+def collect_shipped(out):
+    """Every generation of the shipped scenarios' runs and every evaluation
+    of the watched controllers, as records (texts as logged)."""
+    records = []
+    runs = [(scen, scen) for scen in SHIPPED + WATCHED] + [(scen, f"{scen}-seed100") for scen in WATCHED]
+    for scen, folder in runs:
+        run = out / folder
+        with open(run / "manifest.json") as f:
+            seed = str(json.load(f)["seed"])
+        watched = scen in WATCHED
+        common = {"scenario": scen, "seed": seed,
+                  "controller": controller_param(scen, "network" if watched else "algorithm")}
+        with open(one_log(run, "evaluations.csv" if watched else "generations.csv"), newline="") as f:
+            rows = list(csv.DictReader(f))
+        if watched:
+            rows = [r for r in rows if r["phase"] == "watch"]
+        if not rows:
+            sys.exit(f"{run}: no {'watched evaluations' if watched else 'generations'} logged")
+        for r in rows:
+            rec = dict.fromkeys(SHIPPED_FIELDS, "") | common
+            if watched:
+                rec |= {"kind": "watch", "number": r["evaluation"], "fitness": r["fitness"], "time": r["time"]}
+            else:
+                rec |= {"kind": "generation", "number": r["generation"]}
+                rec |= {k: r[k] for k in ["evaluations", "best", "mean", "median", "bestSoFar", "time"]}
+            records.append(rec)
+    return records
+
+
+def random_level(scenario):
+    """The random networks' mean in the 5-seed tables (random-search's first
+    10 evaluations, mean over seeds of the stored runs)."""
+    runs = [r for r in load(RESULTS / "data" / "simulation.csv")
+            if r["scenario"] == scenario and r["algorithm"] == "random-search"]
+    return statistics.mean(statistics.mean(float(t) for t in r["first"].split()) for r in runs)
+
+
+def print_shipped(records):
+    def figures(rows, key):
+        return ", ".join(f"{float(r[key]):.3f}" for r in rows)
+
+    for scen in SHIPPED:
+        gens = sorted((r for r in records if r["scenario"] == scen), key=lambda r: int(r["number"]))[-LAST:]
+        if not gens:
+            continue
+        print(f"- `{scen}.xml` ({gens[0]['controller']}, seed {gens[0]['seed']}): generations "
+              f"{gens[0]['number']}-{gens[-1]['number']} best {figures(gens, 'best')}, mean {figures(gens, 'mean')}; "
+              f"best of the run's {gens[-1]['evaluations']} evaluations {float(gens[-1]['bestSoFar']):.3f}; "
+              f"random networks {random_level(scen):.3f}")
+    watches = dict.fromkeys((r["scenario"], r["seed"]) for r in records if r["kind"] == "watch")
+    for scen, seed in watches:
+        evals = sorted((r for r in records if (r["scenario"], r["seed"]) == (scen, seed)), key=lambda r: int(r["number"]))
+        print(f"- `{scen}.xml` (`{evals[0]['controller']}`, evolution off, seed {evals[0]['seed']}): "
+              f"evaluations {figures(evals, 'fitness')}, mean "
+              f"{statistics.mean(float(r['fitness']) for r in evals):.3f}")
 
 
 def print_swarm(records):
@@ -164,17 +256,27 @@ def main():
     p.add_argument("--store", type=Path, help="write every run's figures to this CSV file")
     p.add_argument("--from", dest="stored", type=Path, help="print the tables of a CSV file written by --store")
     p.add_argument("--swarm", action="store_true", help="the runs (or stored runs) are simulation_swarm.sh's")
+    p.add_argument("--shipped", action="store_true", help="the runs (or stored runs) are simulation_shipped.sh's")
     p.add_argument("--check-prefix", type=Path, help="compare the runs' first evaluations with this stored CSV file")
     a = p.parse_args()
     if (a.out is None) == (a.stored is None):
         p.error("give either OUT_DIR or --from FILE")
-    show = print_swarm if a.swarm else print_tables
+    if a.swarm and a.shipped:
+        p.error("give --swarm or --shipped, not both")
+    if a.shipped and (a.online is not None or a.check_prefix is not None):
+        p.error("--shipped takes neither --online nor --check-prefix (compare a re-run's --store file instead)")
+    show = print_swarm if a.swarm else print_shipped if a.shipped else print_tables
     if a.stored is not None:
         show(load(a.stored))
         return
     # A prefix may be shorter than the 20 evaluations a summary needs.
     least = 1 if a.check_prefix is not None else 20
-    records = collect_swarm(a.out, least) if a.swarm else collect(a.out, ALGS, "")
+    if a.shipped:
+        records = collect_shipped(a.out)
+    elif a.swarm:
+        records = collect_swarm(a.out, least)
+    else:
+        records = collect(a.out, ALGS, "")
     if a.online is not None:
         records += collect(a.online, ["gnarl-classic", "gnarl-island"], ONLINE)
     if a.check_prefix is not None:
@@ -183,7 +285,7 @@ def main():
     if a.store is not None:
         tmp = a.store.with_name(a.store.name + ".tmp")
         with open(tmp, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=FIELDS, lineterminator="\n")
+            w = csv.DictWriter(f, fieldnames=SHIPPED_FIELDS if a.shipped else FIELDS, lineterminator="\n")
             w.writeheader()
             w.writerows(records)
         tmp.replace(a.store)

@@ -923,10 +923,14 @@ TEST(ResultFiles, AllResultFilesAreChecked) {
     // The manifest `annevo experiment --json X.json` writes beside X.json
     // (machine, times, absolute paths) is not a result file and is not shipped.
     if (name.ends_with(".manifest")) continue;
-    // simulation.md's stored runs: tests/results/simulation_prefix.sh.
+    // simulation.md's stored runs: tests/results/simulation_prefix.sh and
+    // simulation_shipped.sh; the index names each.
     if (entry.path().extension() == ".csv") {
-      EXPECT_TRUE(name == "simulation" || name == "simulation_swarm")
-          << "data/" << entry.path().filename().string() << " is not checked: add it to simulation_prefix.sh";
+      const std::string file = "data/" + entry.path().filename().string();
+      EXPECT_TRUE(name == "simulation" || name == "simulation_swarm" || name == "simulation_shipped")
+          << file << " is not checked: add it to tests/results/simulation_prefix.sh or simulation_shipped.sh";
+      EXPECT_NE(readFile(kResults / "README.md").find("`" + file + "`"), std::string::npos)
+          << "docs/results/README.md does not name `" << file << "`";
       continue;
     }
     EXPECT_TRUE(std::any_of(published().begin(), published().end(), [&](const Published& p) { return p.data == name; }))
