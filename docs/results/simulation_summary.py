@@ -35,7 +35,10 @@ FIELDS = ["scenario", "algorithm", "seed", "evaluations", "best", "last10_mean",
 # that watch a saved controller (evolution off), each as shipped and with the
 # re-evaluations' seed 100 (folders SCENARIO and SCENARIO-seed100).
 SHIPPED = ["food_gathering", "wall_following", "obstacle_avoidance"]
-WATCHED = ["watch_saved_network"]
+WATCHED = ["watch_saved_network", "watch_food_gatherer"]
+# The stored run (data/simulation.csv) a watched network is the best network
+# of: its seed-100 evaluations must be that run's stored re-evaluations.
+WATCHED_FROM = {"watch_food_gatherer": ("food_gathering", "neat", "5")}
 SHIPPED_FIELDS = ["scenario", "controller", "seed", "kind", "number", "evaluations", "best", "mean", "median",
                   "bestSoFar", "fitness", "time"]
 RESULTS = Path(__file__).resolve().parent
@@ -113,7 +116,7 @@ def collect_shipped(out):
     """Every generation of the shipped scenarios' runs and every evaluation
     of the watched controllers, as records (texts as logged)."""
     records = []
-    runs = [(scen, scen) for scen in SHIPPED + WATCHED] + [(scen, f"{scen}-seed100") for scen in WATCHED]
+    runs = [(scen, scen) for scen in SHIPPED] + [(scen, run) for scen in WATCHED for run in (scen, f"{scen}-seed100")]
     for scen, folder in runs:
         run = out / folder
         with open(run / "manifest.json") as f:
@@ -161,9 +164,18 @@ def print_shipped(records):
     watches = dict.fromkeys((r["scenario"], r["seed"]) for r in records if r["kind"] == "watch")
     for scen, seed in watches:
         evals = sorted((r for r in records if (r["scenario"], r["seed"]) == (scen, seed)), key=lambda r: int(r["number"]))
-        print(f"- `{scen}.xml` (`{evals[0]['controller']}`, evolution off, seed {evals[0]['seed']}): "
-              f"evaluations {figures(evals, 'fitness')}, mean "
-              f"{statistics.mean(float(r['fitness']) for r in evals):.3f}")
+        line = (f"- `{scen}.xml` (`{evals[0]['controller']}`, evolution off, seed {seed}): "
+                f"evaluations {figures(evals, 'fitness')}, mean {statistics.mean(float(r['fitness']) for r in evals):.3f}")
+        if seed == "100" and scen in WATCHED_FROM:
+            key = WATCHED_FROM[scen]
+            stored = [r["reevaluations"] for r in load(RESULTS / "data" / "simulation.csv")
+                      if (r["scenario"], r["algorithm"], r["seed"]) == key]
+            now = " ".join(r["fitness"] for r in evals)
+            if stored != [now]:
+                sys.exit(f"{scen}.xml with seed 100 evaluates {now}, not the re-evaluations stored for "
+                         f"{'/'.join(key)} in data/simulation.csv ({stored})")
+            line += f", the re-evaluation of {'/'.join(key)} stored in data/simulation.csv"
+        print(line)
 
 
 def print_swarm(records):

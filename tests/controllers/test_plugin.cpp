@@ -109,7 +109,7 @@ TEST(AnnPlugin, AUserPluginAddsAFitnessFunction) {
 
 TEST(AnnPlugin, TheShippedScenariosParseAndStart) {
   for (const char* name : {"food_gathering.xml", "wall_following.xml", "obstacle_avoidance.xml",
-                           "swarm_food_gathering.xml", "watch_saved_network.xml"}) {
+                           "swarm_food_gathering.xml", "watch_saved_network.xml", "watch_food_gatherer.xml"}) {
     const std::string file = std::string(ANNEVO_SOURCE_DIR) + "/scenarios/" + name;
     SCOPED_TRACE(file);
     sim::GetConfig config;

@@ -22,7 +22,7 @@ fail() {
 }
 
 python3 "$RESULTS/simulation_summary.py" --shipped --from "$STORED" > "$OUT/figures.txt"
-[ "$(grep -c '^- `' "$OUT/figures.txt")" -ge 5 ] || fail "simulation_summary.py --shipped printed fewer than 5 lines"
+[ "$(grep -c '^- `' "$OUT/figures.txt")" -eq 7 ] || fail "simulation_summary.py --shipped printed not the 7 lines of 3 shipped and 4 watched runs"
 if grep -Fxv -f "$PAGE" "$OUT/figures.txt" > "$OUT/missing.txt"; then
   cat "$OUT/missing.txt" >&2
   fail "docs/results/simulation.md lacks the lines above, which simulation_summary.py --shipped --from data/simulation_shipped.csv prints"
