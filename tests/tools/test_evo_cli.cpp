@@ -160,7 +160,22 @@ TEST(EvoCli, PoleEasingsReachTheTaskAndAreChecked) {
   EXPECT_EQ(out["fast"]["rk4_steps_per_action"], 1);
   EXPECT_EQ(out["force"]["max_force"], 3.0);
   for (const char* name : {"bias", "fast", "force"}) EXPECT_NE(out[name]["runs"], out["default"]["runs"]) << name;
-  const std::string base = "benchmark --task dpnv --algorithm random-search --runs 1 ";
+  // The summary line names every pole-task setting that is not the thesis's, and none that is.
+  const std::string base = "benchmark --task dpv --algorithm random-search --runs 1 --max-evaluations 10 ";
+  const Result thesis = runAnnevo(base);
+  ASSERT_EQ(thesis.exitCode, 0) << thesis.output;
+  const std::string line = thesis.output.substr(0, thesis.output.find('\n'));
+  for (const char* word : {"net steps", "input timing", "bias input", "RK4 steps", "max force"})
+    EXPECT_EQ(line.find(word), std::string::npos) << line;
+  const Result eased = runAnnevo(base +
+                                 "--net-steps 2 --input-timing latched --bias-input true --rk4-steps-per-action 1 "
+                                 "--max-force 0");
+  ASSERT_EQ(eased.exitCode, 0) << eased.output;
+  EXPECT_NE(eased.output.find(", net steps 2, input timing latched, bias input, 1 RK4 steps per action, "
+                              "max force unbounded\n"),
+            std::string::npos)
+      << eased.output;
+  const std::string refused = "benchmark --task dpnv --algorithm random-search --runs 1 ";
   const std::vector<std::pair<std::string, std::string>> bad{
       {"--rk4-steps-per-action 0", "--rk4-steps-per-action = \"0\": expected an integer in [1, 100]"},
       {"--max-force -1", "--max-force = \"-1\""},
@@ -171,7 +186,7 @@ TEST(EvoCli, PoleEasingsReachTheTaskAndAreChecked) {
       {"--variant cosyne --max-force 0", "maxForce = 0: the cosyne variant maps the output"},
       {"--variant neat --rk4-steps-per-action 1", "the neat variant acts every 0.02 s"}};
   for (const auto& [flags, message] : bad) {
-    const Result r = runAnnevo(base + flags);
+    const Result r = runAnnevo(refused + flags);
     EXPECT_EQ(r.exitCode, 2) << flags << ": " << r.output;
     EXPECT_NE(r.output.find(message), std::string::npos) << flags << ": " << r.output;
   }

@@ -267,6 +267,17 @@ void benchmark(const BenchmarkCommand& o) {
   const tasks::TaskOptions resolved = s.taskOptions.resolved();
   if (resolved.variant != "annevo" || *resolved.longTest != "all")
     std::cout << ", variant " << resolved.variant << ", long test " << *resolved.longTest;
+  // The pole-task settings that differ from the thesis's task (all are in the JSON).
+  const tasks::TaskOptions thesis;
+  if (s.taskOptions.netStepsPerAction != thesis.netStepsPerAction)
+    std::cout << ", net steps " << s.taskOptions.netStepsPerAction;
+  if (s.taskOptions.inputTiming != thesis.inputTiming)
+    std::cout << ", input timing " << ann::toString(s.taskOptions.inputTiming);
+  if (s.taskOptions.biasInput != thesis.biasInput) std::cout << ", bias input";
+  if (s.taskOptions.rk4StepsPerAction != thesis.rk4StepsPerAction)
+    std::cout << ", " << s.taskOptions.rk4StepsPerAction << " RK4 steps per action";
+  if (s.taskOptions.maxForce != thesis.maxForce)
+    std::cout << ", max force " << (s.taskOptions.maxForce == 0.0 ? "unbounded" : number(s.taskOptions.maxForce) + " N");
   std::cout << "\n";
   std::cout << "solved " << sum.solved << "/" << sum.runs << "\n";
   if (sum.solved > 0) {
