@@ -277,7 +277,8 @@ void benchmark(const BenchmarkCommand& o) {
   if (s.taskOptions.rk4StepsPerAction != thesis.rk4StepsPerAction)
     std::cout << ", " << s.taskOptions.rk4StepsPerAction << " RK4 steps per action";
   if (s.taskOptions.maxForce != thesis.maxForce)
-    std::cout << ", max force " << (s.taskOptions.maxForce == 0.0 ? "unbounded" : number(s.taskOptions.maxForce) + " N");
+    std::cout << ", max force "
+              << (s.taskOptions.maxForce == 0.0 ? "unbounded" : number(s.taskOptions.maxForce) + " N");
   std::cout << "\n";
   std::cout << "solved " << sum.solved << "/" << sum.runs << "\n";
   if (sum.solved > 0) {
