@@ -5,7 +5,9 @@
      broadcasts its best network so far over its range-and-bearing device
      (32 bytes a tick, 0.5 m, 5 % packet loss, so a network takes about 10-20
      ticks), and a robot that hears one completely, from a sender whose
-     fitness is above its own last evaluation, takes it as a migrant. Every
+     fitness is above its own best so far (exchangeAccept=best), takes it as
+     a migrant. 7,200 simulated s: long enough for the isolated robots to
+     level off (docs/results/swarm.md, "Run length"). Every
      network heard is a row of OUTPUT/migrations.csv. The same scenario
      without exchange differs only in the `exchange` parameter of the ten
      controllers:
@@ -15,7 +17,7 @@
        swarmsim scenarios/swarm_exchange.xml --seeds 1-30 --workers 2 --output runs/exchange30
      The measured comparison: docs/results/swarm.md. -->
 <Scenario>
-  <World timeStep="0.01" duration="3600" seed="1"/>
+  <World timeStep="0.01" duration="7200" seed="1"/>
   <Map width="1.4" length="1.4" floorColor="0.85 0.85 0.85" wallHeight="0.08" wallColor="brown">
     <Cylinder name="pillar" x="0" y="0" radius="0.08" height="0.08" color="red"/>
   </Map>
@@ -89,7 +91,7 @@
     <Param name="exchange" value="true"/>
     <Param name="exchangeSend" value="best"/>
     <Param name="exchangeInterval" value="3000"/>
-    <Param name="exchangeAccept" value="better"/>
+    <Param name="exchangeAccept" value="best"/>
   </Controller>
   <Controller name="forager1" type="Plugin:libann.so" class="RobotController" robotToControl="r1">
     <Param name="algorithm" value="gnarl-island"/>
@@ -104,7 +106,7 @@
     <Param name="exchange" value="true"/>
     <Param name="exchangeSend" value="best"/>
     <Param name="exchangeInterval" value="3000"/>
-    <Param name="exchangeAccept" value="better"/>
+    <Param name="exchangeAccept" value="best"/>
   </Controller>
   <Controller name="forager2" type="Plugin:libann.so" class="RobotController" robotToControl="r2">
     <Param name="algorithm" value="gnarl-island"/>
@@ -119,7 +121,7 @@
     <Param name="exchange" value="true"/>
     <Param name="exchangeSend" value="best"/>
     <Param name="exchangeInterval" value="3000"/>
-    <Param name="exchangeAccept" value="better"/>
+    <Param name="exchangeAccept" value="best"/>
   </Controller>
   <Controller name="forager3" type="Plugin:libann.so" class="RobotController" robotToControl="r3">
     <Param name="algorithm" value="gnarl-island"/>
@@ -134,7 +136,7 @@
     <Param name="exchange" value="true"/>
     <Param name="exchangeSend" value="best"/>
     <Param name="exchangeInterval" value="3000"/>
-    <Param name="exchangeAccept" value="better"/>
+    <Param name="exchangeAccept" value="best"/>
   </Controller>
   <Controller name="forager4" type="Plugin:libann.so" class="RobotController" robotToControl="r4">
     <Param name="algorithm" value="gnarl-island"/>
@@ -149,7 +151,7 @@
     <Param name="exchange" value="true"/>
     <Param name="exchangeSend" value="best"/>
     <Param name="exchangeInterval" value="3000"/>
-    <Param name="exchangeAccept" value="better"/>
+    <Param name="exchangeAccept" value="best"/>
   </Controller>
   <Controller name="forager5" type="Plugin:libann.so" class="RobotController" robotToControl="r5">
     <Param name="algorithm" value="gnarl-island"/>
@@ -164,7 +166,7 @@
     <Param name="exchange" value="true"/>
     <Param name="exchangeSend" value="best"/>
     <Param name="exchangeInterval" value="3000"/>
-    <Param name="exchangeAccept" value="better"/>
+    <Param name="exchangeAccept" value="best"/>
   </Controller>
   <Controller name="forager6" type="Plugin:libann.so" class="RobotController" robotToControl="r6">
     <Param name="algorithm" value="gnarl-island"/>
@@ -179,7 +181,7 @@
     <Param name="exchange" value="true"/>
     <Param name="exchangeSend" value="best"/>
     <Param name="exchangeInterval" value="3000"/>
-    <Param name="exchangeAccept" value="better"/>
+    <Param name="exchangeAccept" value="best"/>
   </Controller>
   <Controller name="forager7" type="Plugin:libann.so" class="RobotController" robotToControl="r7">
     <Param name="algorithm" value="gnarl-island"/>
@@ -194,7 +196,7 @@
     <Param name="exchange" value="true"/>
     <Param name="exchangeSend" value="best"/>
     <Param name="exchangeInterval" value="3000"/>
-    <Param name="exchangeAccept" value="better"/>
+    <Param name="exchangeAccept" value="best"/>
   </Controller>
   <Controller name="forager8" type="Plugin:libann.so" class="RobotController" robotToControl="r8">
     <Param name="algorithm" value="gnarl-island"/>
@@ -209,7 +211,7 @@
     <Param name="exchange" value="true"/>
     <Param name="exchangeSend" value="best"/>
     <Param name="exchangeInterval" value="3000"/>
-    <Param name="exchangeAccept" value="better"/>
+    <Param name="exchangeAccept" value="best"/>
   </Controller>
   <Controller name="forager9" type="Plugin:libann.so" class="RobotController" robotToControl="r9">
     <Param name="algorithm" value="gnarl-island"/>
@@ -224,6 +226,6 @@
     <Param name="exchange" value="true"/>
     <Param name="exchangeSend" value="best"/>
     <Param name="exchangeInterval" value="3000"/>
-    <Param name="exchangeAccept" value="better"/>
+    <Param name="exchangeAccept" value="best"/>
   </Controller>
 </Scenario>

@@ -30,6 +30,9 @@ if(TARGET swarmsim)
   add_test(NAME results_simulation_shipped
            COMMAND ${PROJECT_SOURCE_DIR}/tests/results/simulation_shipped.sh ${PROJECT_BINARY_DIR})
   set_tests_properties(results_simulation_shipped PROPERTIES LABELS results TIMEOUT 300)
+  # docs/results/swarm.md: its blocks from the stored runs, and a prefix of seed 1.
+  add_test(NAME results_swarm COMMAND ${PROJECT_SOURCE_DIR}/tests/results/swarm_check.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(results_swarm PROPERTIES LABELS results TIMEOUT 300)
 endif()
 add_subdirectory(report)
 # annevo over MPI ranks (ctest -L mpi): runs the built annevo under mpirun.

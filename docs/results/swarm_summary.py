@@ -1,19 +1,26 @@
 #!/usr/bin/env python3
 """Summarises the swarm comparison (scripts/swarm_comparison.sh): exchange on
-vs off, one swarmsim --seeds folder each. Per run: the swarm's mean fitness
+vs off, one swarmsim --seeds folder each, or the stored runs
+(data/swarm.csv.gz:NAME, swarm_store.py). Per run: the swarm's mean fitness
 over the last quarter of the run and the fraction of robots whose own mean
 there is above twice the random-network level; a Mann-Whitney U test of the
 two conditions (two-sided p, rank-biserial correlation); a plot of the swarm's
 mean fitness over time with a band. Writes the numbers between the markers of
 the results page and the plot beside it.
 
-    swarm_summary.py ON_DIR OFF_DIR PAGE.md PLOT.png
+    swarm_summary.py ON OFF PAGE.md [PLOT.png] [--until S] [--block NAME]
+                     [--on LABEL] [--off LABEL] [--random COND]
+
+ON, OFF: the two conditions (a folder or FILE.csv.gz:NAME); --until S: only
+the first S simulated seconds of every run (a run depends only on its
+scenario and seed, not on its length, so this is the run of length S);
+--block NAME: the markers "<!-- NAME: docs/results/swarm_summary.py -->" and
+"<!-- end of NAME -->" (default numbers); --random COND: the isolated runs
+whose first evaluations give the random-network level (default OFF).
 """
-import csv
-import glob
+import argparse
 import math
 import os
-import re
 import sys
 
 import matplotlib
@@ -23,6 +30,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.stats import mannwhitneyu  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import swarm_store  # noqa: E402
+
 BIN = 60.0  # s, the plot's time bins
 POPULATION = 10  # the first POPULATION evaluations of a robot are its random initial networks
 
@@ -31,29 +41,25 @@ def fail(msg):
     sys.exit("swarm_summary.py: " + msg)
 
 
-def read_run(seed_dir):
-    """{robot: [(end time, fitness), ...]} of the evolution phase."""
-    robots = {}
-    for path in sorted(glob.glob(os.path.join(seed_dir, "*", "evaluations.csv"))):
-        with open(path, newline="") as f:
-            rows = list(csv.DictReader(f))
-        if not rows:
-            fail(f"{path}: no evaluations")
-        robots[rows[0]["robot"]] = [(float(r["time"]), float(r["fitness"])) for r in rows if r["phase"] == "evolution"]
-    if not robots:
-        fail(f"{seed_dir}: no */evaluations.csv")
-    return robots
+def read_condition(spec, until=None):
+    """{seed: {robot: [(end time, fitness), ...]}} of the evolution phase."""
+    return {seed: robots for seed, (robots, _) in read_with_migrations(spec, until).items()}
 
 
-def read_condition(folder):
-    runs = {}
-    for d in glob.glob(os.path.join(folder, "seed-*")):
-        m = re.fullmatch(r"seed-(\d+)", os.path.basename(d))
-        if m:
-            runs[int(m.group(1))] = read_run(d)
-    if not runs:
-        fail(f"{folder}: no seed-K folders")
-    return dict(sorted(runs.items()))
+def read_with_migrations(spec, until=None):
+    """{seed: (robots, migrations)} (swarm_store.load), cut at `until` s if given."""
+    runs = swarm_store.condition(spec)
+    if until is None:
+        return runs
+    out = {}
+    for seed, (robots, migrations) in runs.items():
+        if max(t for evals in robots.values() for t, _ in evals) < until:
+            fail(f"{spec}: seed {seed} ends before {until:g} s")
+        out[seed] = (
+            {r: [(t, f) for t, f in evals if t <= until] for r, evals in robots.items()},
+            None if migrations is None else {r: [(t, k) for t, k in m if t <= until] for r, m in migrations.items()},
+        )
+    return out
 
 
 def duration(runs):
@@ -116,14 +122,27 @@ def write_between(page, begin, stop, lines):
 
 
 def main():
-    if len(sys.argv) != 5:
-        fail("usage: swarm_summary.py ON_DIR OFF_DIR PAGE.md PLOT.png")
-    on_dir, off_dir, page, plot = sys.argv[1:]
-    on, off = read_condition(on_dir), read_condition(off_dir)
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("on")
+    p.add_argument("off")
+    p.add_argument("page")
+    p.add_argument("plot", nargs="?")
+    p.add_argument("--until", type=float)
+    p.add_argument("--block", default="numbers")
+    p.add_argument("--on", dest="on_label", default="exchange on")
+    p.add_argument("--off", dest="off_label", default="exchange off")
+    p.add_argument("--random", help="the isolated runs of the random-network level (default OFF)")
+    a = p.parse_args()
+    if a.until is not None and not (math.isfinite(a.until) and a.until > 0):
+        fail(f"--until must be a positive number of seconds, got {a.until:g}")
+    on_runs = read_with_migrations(a.on, a.until)
+    on = {seed: robots for seed, (robots, _) in on_runs.items()}
+    off = read_condition(a.off, a.until)
+    isolated = off if a.random is None else read_condition(a.random, a.until)
     end = max(duration(on), duration(off))
     # The random-network level: the isolated robots' first POPULATION
     # evaluations (GNARL's random initial population, before any selection).
-    first = [f for run in off.values() for evals in run.values() for _, f in evals[:POPULATION]]
+    first = [f for run in isolated.values() for evals in run.values() for _, f in evals[:POPULATION]]
     random_level = sum(first) / len(first)
     threshold = 2.0 * random_level
 
@@ -145,16 +164,56 @@ def main():
     u_frac, p_frac = mannwhitneyu(on_frac, off_frac, alternative="two-sided")
     r_mean = rank_biserial(u_mean, len(on_mean), len(off_mean))
     r_frac = rank_biserial(u_frac, len(on_frac), len(off_frac))
-    migrations = []
-    for seed in on:
-        path = os.path.join(on_dir, f"seed-{seed}", "migrations.csv")
-        with open(path, newline="") as f:
-            rows = list(csv.DictReader(f))
-        migrations.append((len(rows), sum(int(r["taken"]) for r in rows)))
+    migrations = [
+        (sum(len(m) for m in ms.values()), sum(k for m in ms.values() for _, k in m))
+        for _, ms in on_runs.values()
+        if ms is not None
+    ]
+    if a.plot is not None:
+        plot(a, on, off, end, random_level, threshold)
 
-    # The plot: mean over runs of the swarm's mean per bin, band = 25-75 % of runs.
+    def row(name, a):
+        return f"| {name} | {fmt(np.mean(a))} | {fmt(np.median(a))} | {fmt(np.min(a))} | {fmt(np.max(a))} |"
+
+    lines = [
+        f"Runs: {len(on)} {a.on_label}, {len(off)} {a.off_label}; {fmt(end, 0)} simulated s each; last quarter = "
+        f"evaluations ending after {fmt(0.75 * end, 0)} s.",
+        f"Random-network level (the isolated robots' first {POPULATION} evaluations, "
+        f"{len(first)} in all): {fmt(random_level, 4)}; twice that: {fmt(threshold, 4)}.",
+        "",
+        "| per run | mean | median | min | max |",
+        "|---|---|---|---|---|",
+        row(f"swarm mean fitness, last quarter, {a.on_label}", on_mean),
+        row(f"swarm mean fitness, last quarter, {a.off_label}", off_mean),
+        row(f"fraction of robots above 2 x random, {a.on_label}", on_frac),
+        row(f"fraction of robots above 2 x random, {a.off_label}", off_frac),
+        row(f"swarm mean fitness, first quarter, {a.on_label}", on_early),
+        row(f"swarm mean fitness, first quarter, {a.off_label}", off_early),
+        "",
+        f"| Mann-Whitney U, {a.on_label} vs {a.off_label} (two-sided) | U | p | rank-biserial r (first > second: +) |",
+        "|---|---|---|---|",
+        f"| swarm mean fitness, last quarter | {fmt(u_mean, 1)} | {p_mean:.3g} | {fmt(r_mean, 2)} |",
+        f"| fraction above 2 x random | {fmt(u_frac, 1)} | {p_frac:.3g} | {fmt(r_frac, 2)} |",
+        f"| swarm mean fitness, first quarter (not the goal's measure) | {fmt(u_early, 1)} | {p_early:.3g} | "
+        f"{fmt(r_early, 2)} |",
+    ]
+    if migrations:
+        lines += [
+            "",
+            f"Networks heard per run ({a.on_label}): mean {fmt(np.mean([m[0] for m in migrations]), 0)}, "
+            f"taken {fmt(np.mean([m[1] for m in migrations]), 0)} (migrations.csv), i.e. "
+            f"{fmt(np.mean([m[1] for m in migrations]) / evaluations_per_run(on), 2)} migrants taken per evaluation.",
+        ]
+    write_between(
+        a.page, f"<!-- {a.block}: docs/results/swarm_summary.py -->", f"<!-- end of {a.block} -->", lines
+    )
+    print("\n".join(lines))
+
+
+def plot(a, on, off, end, random_level, threshold):
+    """Mean over runs of the swarm's mean per bin, band = 25-75 % of runs."""
     fig, ax = plt.subplots(figsize=(8, 4.5), dpi=100)
-    for label, runs, color in (("exchange on", on, "tab:blue"), ("exchange off (isolated)", off, "tab:orange")):
+    for label, runs, color in ((a.on_label, on, "tab:blue"), (a.off_label, off, "tab:orange")):
         curves = np.array([curve(run, end) for run in runs.values()])
         t = (np.arange(curves.shape[1]) + 0.5) * BIN
         mean = np.nanmean(curves, axis=0)
@@ -169,39 +228,7 @@ def main():
     ax.set_title("scenarios/swarm_exchange.xml: 10 e-pucks, GNARL island, food gathering")
     ax.legend(fontsize=8, loc="upper left")
     fig.tight_layout()
-    fig.savefig(plot)
-
-    def row(name, a):
-        return f"| {name} | {fmt(np.mean(a))} | {fmt(np.median(a))} | {fmt(np.min(a))} | {fmt(np.max(a))} |"
-
-    lines = [
-        f"Runs: {len(on)} with exchange, {len(off)} without; {fmt(end, 0)} simulated s each; last quarter = "
-        f"evaluations ending after {fmt(0.75 * end, 0)} s.",
-        f"Random-network level (the isolated robots' first {POPULATION} evaluations, "
-        f"{len(first)} in all): {fmt(random_level, 4)}; twice that: {fmt(threshold, 4)}.",
-        "",
-        "| per run | mean | median | min | max |",
-        "|---|---|---|---|---|",
-        row("swarm mean fitness, last quarter, exchange on", on_mean),
-        row("swarm mean fitness, last quarter, exchange off", off_mean),
-        row("fraction of robots above 2 x random, exchange on", on_frac),
-        row("fraction of robots above 2 x random, exchange off", off_frac),
-        row("swarm mean fitness, first quarter, exchange on", on_early),
-        row("swarm mean fitness, first quarter, exchange off", off_early),
-        "",
-        "| Mann-Whitney U, on vs off (two-sided) | U | p | rank-biserial r (on > off: +) |",
-        "|---|---|---|---|",
-        f"| swarm mean fitness, last quarter | {fmt(u_mean, 1)} | {p_mean:.3g} | {fmt(r_mean, 2)} |",
-        f"| fraction above 2 x random | {fmt(u_frac, 1)} | {p_frac:.3g} | {fmt(r_frac, 2)} |",
-        f"| swarm mean fitness, first quarter (not the goal's measure) | {fmt(u_early, 1)} | {p_early:.3g} | "
-        f"{fmt(r_early, 2)} |",
-        "",
-        f"Networks heard per exchange run: mean {fmt(np.mean([m[0] for m in migrations]), 0)}, "
-        f"taken {fmt(np.mean([m[1] for m in migrations]), 0)} (migrations.csv), i.e. "
-        f"{fmt(np.mean([m[1] for m in migrations]) / evaluations_per_run(on), 2)} migrants taken per evaluation.",
-    ]
-    write_between(page, "<!-- numbers: docs/results/swarm_summary.py -->", "<!-- end of numbers -->", lines)
-    print("\n".join(lines))
+    fig.savefig(a.plot)
 
 
 if __name__ == "__main__":

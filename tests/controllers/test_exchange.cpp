@@ -285,8 +285,9 @@ TEST(GenomeExchange, ExchangeNeedsARangeAndBearingDevice) {
   }
 }
 
-// scripts/swarm_exchange_variant.sh's two files differ only in the ten
-// controllers' `exchange` value, and both load.
+// scripts/swarm_exchange_variant.sh's variants of scenarios/swarm_exchange.xml
+// (docs/results/swarm.md compares them) differ from the shipped file only in
+// the lines their names say, once per controller, and all load.
 std::string runScript(const std::string& mode) {
   const std::string command = std::string(ANNEVO_SOURCE_DIR) + "/scripts/swarm_exchange_variant.sh " + mode;
   FILE* pipe = popen(command.c_str(), "r");
@@ -305,26 +306,43 @@ std::vector<std::string> lines(const std::string& text) {
   return out;
 }
 
-TEST(GenomeExchange, TheSwarmScenarioWithoutExchangeDiffersOnlyInTheSwitch) {
+std::string param(const std::string& name, const std::string& value) {
+  return "    <Param name=\"" + name + "\" value=\"" + value + "\"/>";
+}
+
+TEST(GenomeExchange, TheSwarmScenarioVariantsDifferOnlyInTheirSwitches) {
   const std::string shipped = ctest::readFile(std::string(ANNEVO_SOURCE_DIR) + "/scenarios/swarm_exchange.xml");
-  const std::string on = runScript("on"), off = runScript("off");
-  EXPECT_EQ(on, shipped);
-  const std::vector<std::string> a = lines(on), b = lines(off);
-  ASSERT_EQ(a.size(), b.size());
-  int switched = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (a[i] == b[i]) continue;
-    EXPECT_EQ(a[i], "    <Param name=\"exchange\" value=\"true\"/>") << "line " << i + 1;
-    EXPECT_EQ(b[i], "    <Param name=\"exchange\" value=\"false\"/>") << "line " << i + 1;
-    ++switched;
-  }
-  EXPECT_EQ(switched, 10);  // one per controller
+  EXPECT_EQ(runScript("on"), shipped);
+  const std::vector<std::string> a = lines(shipped);
+  // mode -> the shipped line and its replacement, each once per controller
+  const std::map<std::string, std::map<std::string, std::string>> changes = {
+      {"off", {{param("exchange", "true"), param("exchange", "false")}}},
+      {"better", {{param("exchangeAccept", "best"), param("exchangeAccept", "better")}}},
+      {"every5s",
+       {{param("exchangeAccept", "best"), param("exchangeAccept", "better")},
+        {param("exchangeInterval", "3000"), param("exchangeInterval", "500")}}},
+  };
   const std::string dir = std::string(ANNEVO_SOURCE_DIR) + "/scenarios";
-  for (const std::string* xml : {&on, &off}) {
+  for (const auto& [mode, replaced] : changes) {
+    const std::string variant = runScript(mode);
+    const std::vector<std::string> b = lines(variant);
+    ASSERT_EQ(a.size(), b.size()) << mode;
+    std::map<std::string, int> count;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (a[i] == b[i]) continue;
+      const auto it = replaced.find(a[i]);
+      ASSERT_NE(it, replaced.end()) << mode << " line " << i + 1 << ": " << a[i];
+      EXPECT_EQ(b[i], it->second) << mode << " line " << i + 1;
+      ++count[a[i]];
+    }
+    for (const auto& [line, _] : replaced) EXPECT_EQ(count[line], 10) << mode << ": " << line;  // one per controller
     sim::GetConfig config;
-    config.parseString(*xml, "swarm_exchange.xml", dir);
-    EXPECT_EQ(config.scenario().robots.size(), 10u);
+    config.parseString(variant, "swarm_exchange.xml", dir);
+    EXPECT_EQ(config.scenario().robots.size(), 10u) << mode;
   }
+  sim::GetConfig config;
+  config.parseString(shipped, "swarm_exchange.xml", dir);
+  EXPECT_EQ(config.scenario().robots.size(), 10u);
 }
 
 }  // namespace

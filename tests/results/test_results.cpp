@@ -923,6 +923,12 @@ TEST(ResultFiles, AllResultFilesAreChecked) {
     // The manifest `annevo experiment --json X.json` writes beside X.json
     // (machine, times, absolute paths) is not a result file and is not shipped.
     if (name.ends_with(".manifest")) continue;
+    // swarm.md's stored runs: tests/results/swarm_check.sh.
+    if (entry.path().filename() == "swarm.csv.gz") {
+      EXPECT_NE(readFile(kResults / "README.md").find("`data/swarm.csv.gz`"), std::string::npos)
+          << "docs/results/README.md does not name `data/swarm.csv.gz`";
+      continue;
+    }
     // simulation.md's stored runs: tests/results/simulation_prefix.sh and
     // simulation_shipped.sh; the index names each.
     if (entry.path().extension() == ".csv") {
