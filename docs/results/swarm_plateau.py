@@ -31,7 +31,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from swarm_summary import duration, fail, fmt, read_condition, write_between  # noqa: E402
+from swarm_summary import duration, fail, fmt, read_condition, require_length, write_between  # noqa: E402
 
 WINDOW = 0.10  # of the measured length
 STEP = 60.0  # s, the grid of window ends
@@ -99,9 +99,7 @@ def candidate_lengths(a, lengths):
     ]
     lines_of_runs = timelines(runs)
     for length in lengths:
-        short = [seed for seed, run in runs.items() if max(t for evals in run.values() for t, _ in evals) < length]
-        if short:
-            fail(f"{a.off}: seed {short[0]} ends before {length:g} s")
+        require_length(runs, length, a.off)
         # Only evaluations ending before `length` are read: the run of that length.
         t = plateau_time(lines_of_runs, length)
         lines.append(f"| {fmt(length, 0)} | {'none' if t is None else 'from ' + fmt(t, 0) + ' s'} |")

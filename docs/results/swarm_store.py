@@ -186,14 +186,12 @@ def check_prefix(path, pairs):
             for robot, evals in robots.items():
                 if not evals:
                     fail(f"{folder}/seed-{seed}: {robot} has no evaluations")
-                if evals != kept[robot][: len(evals)]:
-                    k = next(i for i, (a, b) in enumerate(zip(evals, kept[robot])) if a != b) if len(evals) <= len(
-                        kept[robot]
-                    ) else len(kept[robot])
-                    fail(
-                        f"{name} seed {seed} {robot}: evaluation {k + 1} is "
-                        f"{evals[k] if k < len(evals) else None}, stored {kept[robot][k] if k < len(kept[robot]) else None}"
-                    )
+                stored_evals = kept[robot]
+                if evals != stored_evals[: len(evals)]:
+                    k = next((i for i, (a, b) in enumerate(zip(evals, stored_evals)) if a != b), len(stored_evals))
+                    got = evals[k] if k < len(evals) else None
+                    kept_k = stored_evals[k] if k < len(stored_evals) else None
+                    fail(f"{name} seed {seed} {robot}: evaluation {k + 1} is {got}, stored {kept_k}")
                 compared += len(evals)
     print(f"swarm_store.py: {compared} evaluations and {heard_count} networks heard of the re-run are the stored ones")
 

@@ -51,15 +51,21 @@ def read_with_migrations(spec, until=None):
     runs = swarm_store.condition(spec)
     if until is None:
         return runs
+    require_length({seed: robots for seed, (robots, _) in runs.items()}, until, spec)
     out = {}
     for seed, (robots, migrations) in runs.items():
-        if max(t for evals in robots.values() for t, _ in evals) < until:
-            fail(f"{spec}: seed {seed} ends before {until:g} s")
         out[seed] = (
             {r: [(t, f) for t, f in evals if t <= until] for r, evals in robots.items()},
             None if migrations is None else {r: [(t, k) for t, k in m if t <= until] for r, m in migrations.items()},
         )
     return out
+
+
+def require_length(runs, length, spec):
+    """Fails unless every run ({seed: robots}) lasts at least `length` s."""
+    for seed, robots in runs.items():
+        if max(t for evals in robots.values() for t, _ in evals) < length:
+            fail(f"{spec}: seed {seed} ends before {length:g} s")
 
 
 def duration(runs):
